@@ -1,0 +1,211 @@
+"""Base classes of the four plugin groups and the parameter declaration.
+
+A plugin is a class with a ``name``, a one-line ``description`` and a dict
+``parameters`` of :class:`Param`. gearframe validates the parameters a model
+file gives (units, ranges, choices) before it instantiates the class, so a
+misused plugin fails at load time with an :class:`~gearframe.InputError`.
+The class then receives plain SI floats (or ints, strings, arrays).
+
+Groups (entry points):
+
+``gearframe.elements``
+    :class:`ElementType` — structural element types.
+``gearframe.deviations``
+    :class:`DeviationModel` — normal deviation e(M_i) on the cells of a mesh.
+``gearframe.stiffness``
+    :class:`StiffnessModel` — stiffness per unit contact length of the cells.
+``gearframe.solvers``
+    :class:`Solver` — solvers of a :class:`~gearframe.ParametricProblem`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..errors import InputError, suggest
+from ..units import parse_quantity
+
+
+@dataclass(frozen=True)
+class Param:
+    """Declaration of one plugin parameter.
+
+    ``kind`` is one of ``"quantity"`` (a float in ``unit``; dimensionless when
+    ``unit`` is None), ``"int"``, ``"str"``, ``"bool"``, ``"quantity_list"``
+    (a list of quantities in ``unit``) or ``"any"``.
+    """
+
+    unit: str | None = None
+    default: Any = None
+    doc: str = ""
+    kind: str = "quantity"
+    choices: tuple[str, ...] | None = None
+    minimum: float | None = None
+    maximum: float | None = None
+    required: bool = False
+
+    def validate(self, value: Any, path: str) -> Any:
+        if self.kind == "quantity":
+            out = parse_quantity(value, self.unit, path)
+            self._check_range(out, path)
+            return out
+        if self.kind == "quantity_list":
+            if isinstance(value, (str, int, float)):
+                value = [value]
+            if not isinstance(value, (list, tuple)):
+                raise InputError(f"expected a list of quantities in {self.unit}", path)
+            out = np.array([parse_quantity(v, self.unit, f"{path}[{i}]") for i, v in enumerate(value)])
+            for v in out:
+                self._check_range(v, path)
+            return out
+        if self.kind == "int":
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise InputError(f"expected an integer, got {value!r}", path)
+            self._check_range(value, path)
+            return int(value)
+        if self.kind == "bool":
+            if not isinstance(value, bool):
+                raise InputError(f"expected true or false, got {value!r}", path)
+            return value
+        if self.kind == "str":
+            if not isinstance(value, str):
+                raise InputError(f"expected a string, got {value!r}", path)
+            if self.choices and value not in self.choices:
+                raise InputError(f"invalid value {value!r}; {suggest(value, self.choices)}", path)
+            return value
+        return value
+
+    def _check_range(self, v: float, path: str) -> None:
+        if self.minimum is not None and v < self.minimum:
+            raise InputError(f"must be >= {self.minimum} {self.unit or ''}".rstrip() + f", got {v:g}", path)
+        if self.maximum is not None and v > self.maximum:
+            raise InputError(f"must be <= {self.maximum} {self.unit or ''}".rstrip() + f", got {v:g}", path)
+
+
+class Plugin:
+    """Common base: a name, a description and declared parameters."""
+
+    name: ClassVar[str] = ""
+    description: ClassVar[str] = ""
+    parameters: ClassVar[dict[str, Param]] = {}
+    #: keys that the framework consumes itself and passes through untouched
+    reserved: ClassVar[tuple[str, ...]] = ()
+
+    def __init__(self, **params: Any) -> None:
+        self.params = params
+
+    @classmethod
+    def validate_parameters(cls, raw: Mapping[str, Any], path: str = "") -> dict[str, Any]:
+        """Check ``raw`` against :attr:`parameters`; return SI values with defaults filled."""
+        out: dict[str, Any] = {}
+        for key in raw:
+            if key in cls.reserved:
+                continue
+            if key not in cls.parameters:
+                raise InputError(
+                    f"unknown parameter {key!r} for {cls.name!r}; {suggest(key, cls.parameters)}",
+                    f"{path}.{key}" if path else key,
+                )
+        for key, spec in cls.parameters.items():
+            p = f"{path}.{key}" if path else key
+            if key in raw:
+                out[key] = spec.validate(raw[key], p)
+            elif spec.required:
+                raise InputError(f"missing required parameter {key!r} of {cls.name!r}", p)
+            elif spec.default is not None:
+                out[key] = spec.validate(spec.default, p) if spec.kind != "any" else spec.default
+            else:
+                out[key] = None
+        return out
+
+    @classmethod
+    def from_config(cls, raw: Mapping[str, Any], path: str = "") -> Plugin:
+        return cls(**cls.validate_parameters(raw, path))
+
+
+class DeviationModel(Plugin):
+    """A normal deviation e(M_i) on the cells of a mesh (paper §2, eq. 4).
+
+    Sign convention: ``e > 0`` is excess material along the contact normal
+    (that point touches earlier), ``e < 0`` is material removed (a relief).
+    The framework sums all deviations of a mesh and forms the gap
+    δe_s(M_i) = e_s(M*) − e_s(M_i) with e_s(M*) = max_i e_s(M_i) (eq. 2, 4).
+
+    ``reserved`` holds ``model`` (the plugin name) and ``member``.
+    """
+
+    reserved: ClassVar[tuple[str, ...]] = ("model",)
+
+    def normal_deviation(self, cells: Any, mesh: Any) -> np.ndarray:
+        """Return e(M_i) [m] with the shape of ``cells.xi`` (positions × cells)."""
+        raise NotImplementedError
+
+    def periods(self, mesh: Any) -> tuple[str, ...]:
+        """Which rotation periods this deviation needs in the base period.
+
+        A subset of ``("pinion", "gear")``: e.g. a pitch error on the pinion
+        repeats once per pinion revolution. Empty for mesh-periodic deviations.
+        """
+        return ()
+
+
+class StiffnessModel(Plugin):
+    """Stiffness of the thin-slice cells (paper §3.1, Fig. 2)."""
+
+    reserved: ClassVar[tuple[str, ...]] = ("model",)
+    #: whether the model needs the gears' flank geometry (module, teeth, …)
+    needs_flank_geometry: ClassVar[bool] = True
+
+    def stiffness_per_length(self, mesh: Any, cells: Any) -> np.ndarray:
+        """Stiffness per unit contact length [N/m/m] at each cell (shape of ``cells.xi``)."""
+        raise NotImplementedError
+
+
+class ElementType(Plugin):
+    """A structural element usable in model files.
+
+    ``matrices(**si_params)`` returns (M, K, C) over the element's dofs, and
+    ``dofs`` names them as (local node, component) pairs.
+    """
+
+    reserved: ClassVar[tuple[str, ...]] = ("type", "shaft", "node")
+
+    def dofs(self) -> list[tuple[int, str]]:
+        raise NotImplementedError
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        raise NotImplementedError
+
+
+@dataclass
+class Solution:
+    """What a solver returns: the periodic steady state at the problem's N instants."""
+
+    response: np.ndarray
+    converged: bool
+    iterations: int
+    stable: bool | None = None
+    residuals: list[float] = field(default_factory=list)
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+class Solver(Plugin):
+    """Solves a ParametricProblem (eq. 22 or 14) for its periodic response.
+
+    Subclasses implement ``_solve(problem, **options)``; ``solve`` validates
+    the options against :attr:`parameters` first.
+    """
+
+    def solve(self, problem: Any, **options: Any) -> Solution:
+        opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
+        return self._solve(problem, **opts)
+
+    def params_raw(self) -> dict[str, Any]:
+        return {k: v for k, v in self.params.items() if v is not None}
+
+    def _solve(self, problem: Any, **options: Any) -> Solution:
+        raise NotImplementedError
