@@ -1,0 +1,264 @@
+"""Command-line interface ``gearframe``.
+
+A user error prints one line on stderr and exits 2 (no traceback); an
+internal error exits 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+from .errors import InputError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2
+        raise InputError(message, "gearframe " + (self.prog.split(" ", 1)[1] if " " in self.prog else ""))
+
+
+def parse_speeds(text: str) -> Any:
+    """``START:STOP:NUM`` (rad/s), ``A,B,C`` or one value; units allowed (``100 rpm``)."""
+    import numpy as np
+
+    from .units import parse_quantity
+
+    path = "--speed"
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise InputError("expected START:STOP:NUM, e.g. 10:1600:160", path)
+            start, stop = (parse_quantity(p, "rad/s", path) for p in parts[:2])
+            try:
+                num = int(parts[2])
+            except ValueError:
+                raise InputError(f"NUM must be an integer, got {parts[2]!r}", path) from None
+            if num < 1 or start <= 0 or stop < start:
+                raise InputError("need 0 < START <= STOP and NUM >= 1", path)
+            return np.linspace(start, stop, num)
+        vals = np.array([parse_quantity(p, "rad/s", path) for p in text.split(",")])
+        if np.any(vals <= 0):
+            raise InputError("speeds must be > 0", path)
+        return vals
+    except InputError:
+        raise
+    except Exception as exc:  # pragma: no cover - defensive
+        raise InputError(str(exc), path) from None
+
+
+def _cmd_validate(a: argparse.Namespace) -> int:
+    from .model import load
+
+    m = load(a.file)
+    print(f"ok: {a.file} is a valid gearframe/1 model {m.name!r} (hash {m.content_hash})")
+    return 0
+
+
+def _cmd_schema(a: argparse.Namespace) -> int:
+    from .model import json_schema
+
+    text = json.dumps(json_schema(), indent=2)
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write(text)
+    else:
+        print(text)
+    return 0
+
+
+def _cmd_plugins(a: argparse.Namespace) -> int:
+    from .plugins import describe
+
+    rows = [(p.name, p.group, p.package, p.version, p.description) for p in describe()]
+    head = ("name", "group", "package", "version", "description")
+    widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(4)]
+    for r in [head, *rows]:
+        print("  ".join(str(r[i]).ljust(widths[i]) for i in range(4)) + "  " + r[4])
+    return 0
+
+
+def _cmd_info(a: argparse.Namespace) -> int:
+    from .model import load
+    from .system import assemble
+
+    m = load(a.file)
+    sysm = assemble(m)
+    print(sysm.summary())
+    return 0
+
+
+def _cmd_modes(a: argparse.Namespace) -> int:
+    from . import api
+    from .model import load
+
+    m = load(a.file)
+    ds = api.modal(m, n_modes=a.n_modes)
+    from .results.tables import modal_table
+
+    print(modal_table(ds, threshold=a.threshold))
+    if a.out:
+        _save(ds, a.out)
+    return 0
+
+
+def _cmd_quasi_static(a: argparse.Namespace) -> int:
+    from . import api
+    from .model import load
+
+    m = load(a.file)
+    ds = api.quasi_static(m)
+    from .results.tables import quasi_static_summary
+
+    print(quasi_static_summary(ds))
+    if a.out:
+        _save(ds, a.out)
+    return 0
+
+
+def _cmd_run(a: argparse.Namespace) -> int:
+    from . import api
+    from .model import load
+
+    m = load(a.file)
+    speeds = parse_speeds(a.speed) if a.speed else None
+    ds = api.run(m, speeds, solver=a.solver, modes=a.modes)
+    from .results.tables import run_summary
+
+    print(run_summary(ds))
+    if a.out:
+        _save(ds, a.out)
+    return 0
+
+
+def _cmd_sweep(a: argparse.Namespace) -> int:
+    from .model import load
+    from .results.report import sweep_report
+
+    m = load(a.file)
+    speeds = parse_speeds(a.speed) if a.speed else None
+    sweep_report(m, speeds, out=a.out, solver=a.solver, scheduler=a.scheduler, plots=a.plots,
+                 progress=not a.no_progress, modes=a.modes)
+    return 0
+
+
+def _cmd_dashboard(a: argparse.Namespace) -> int:
+    import subprocess
+    from pathlib import Path
+
+    app = Path(__file__).resolve().parents[1] / "dashboards" / "explorer.py"
+    if not app.exists():
+        raise InputError(f"dashboard app not found at {app}", "gearframe dashboard")
+    cmd = [sys.executable, "-m", "panel", "serve", str(app), "--address", a.address, "--port", str(a.port),
+           "--allow-websocket-origin", f"{a.address}:{a.port}"]
+    if a.file:
+        cmd += ["--args", a.file]
+    if a.show:
+        cmd.append("--show")
+    return subprocess.call(cmd)
+
+
+def _save(ds: Any, out: str) -> None:
+    from .results.store import save
+
+    save(ds, out)
+    print(f"saved {out}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="gearframe", description="Dynamics of single- and multi-stage geared systems.")
+    p.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+
+    s = sub.add_parser("validate", help="validate a model file")
+    s.add_argument("file")
+    s.set_defaults(func=_cmd_validate)
+
+    s = sub.add_parser("schema", help="print the JSON Schema of model files")
+    s.add_argument("--out", help="write to this file")
+    s.set_defaults(func=_cmd_schema)
+
+    s = sub.add_parser("plugins", help="list installed plugins")
+    s.set_defaults(func=_cmd_plugins)
+
+    s = sub.add_parser("info", help="shafts, nodes, dofs, gears and meshes of a model")
+    s.add_argument("file")
+    s.set_defaults(func=_cmd_info)
+
+    s = sub.add_parser("modes", help="modes of the time-averaged system, with strain energy per mesh")
+    s.add_argument("file")
+    s.add_argument("--n-modes", type=int, default=30)
+    s.add_argument("--threshold", type=float, default=0.0, help="only modes with a mesh share above this (0-1)")
+    s.add_argument("--out", help="save the dataset (.nc or .zarr)")
+    s.set_defaults(func=_cmd_modes)
+
+    s = sub.add_parser("quasi-static", help="quasi-static contact analysis over the base period")
+    s.add_argument("file")
+    s.add_argument("--out", help="save the dataset (.nc or .zarr)")
+    s.set_defaults(func=_cmd_quasi_static)
+
+    s = sub.add_parser("run", help="periodic response at one or more speeds")
+    s.add_argument("file")
+    s.add_argument("--speed", help="START:STOP:NUM or A,B,C in rad/s (units allowed, e.g. '3000 rpm')")
+    s.add_argument("--solver", default=None)
+    s.add_argument("--modes", type=int, default=None)
+    s.add_argument("--out")
+    s.set_defaults(func=_cmd_run)
+
+    s = sub.add_parser("sweep", help="speed sweep to a zarr store, with plots and a summary")
+    s.add_argument("file")
+    s.add_argument("--speed", help="START:STOP:NUM in rad/s (default: the model's operation.speed)")
+    s.add_argument("--out", default="results.zarr")
+    s.add_argument("--solver", default=None)
+    s.add_argument("--modes", type=int, default=None)
+    s.add_argument("--scheduler", default=None, help="'threads' (default), 'distributed' or a scheduler address")
+    s.add_argument("--plots", default=None, help="folder for SF(TE) plots (default: next to --out)")
+    s.add_argument("--no-progress", action="store_true")
+    s.set_defaults(func=_cmd_sweep)
+
+    s = sub.add_parser("dashboard", help="serve the Panel explorer on localhost")
+    s.add_argument("file", nargs="?")
+    s.add_argument("--address", default="localhost")
+    s.add_argument("--port", type=int, default=5006)
+    s.add_argument("--show", action="store_true")
+    s.set_defaults(func=_cmd_dashboard)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            a = parser.parse_args(argv)
+            if a.version:
+                from . import __version__
+
+                print(f"gearframe {__version__}")
+                return 0
+            if not getattr(a, "func", None):
+                parser.print_help()
+                return 2
+            return int(a.func(a) or 0)
+    except InputError as exc:
+        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # pragma: no cover
+        return 0
+    except Exception as exc:  # internal error: exit 1 with a one-line hint
+        if "GEARFRAME_DEBUG" in __import__("os").environ:
+            raise
+        print(f"internal error: {type(exc).__name__}: {exc} (set GEARFRAME_DEBUG=1 for a traceback)",
+              file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,334 @@
+"""Load and validate model files (TOML, ``schema = "gearframe/1"``) into a :class:`Model`."""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import os
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from .. import plugins
+from ..errors import InputError, suggest
+from .schema import SCHEMA_VERSION, ModelSpec
+
+
+@dataclass
+class Model:
+    """A validated model: typed fields in SI (``spec``), the raw input, provenance.
+
+    ``raw`` is the mapping as read (quantity strings kept) so that sweeps can
+    change one field and re-validate; ``content_hash`` is a SHA-256 of the
+    normalised SI content, stable across formatting and unit spelling.
+    """
+
+    spec: ModelSpec
+    raw: dict[str, Any]
+    source: str = "<dict>"
+    _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def content_hash(self) -> str:
+        if "hash" not in self._cache:
+            data = self.spec.model_dump(mode="json", by_alias=True)
+            for i, m in enumerate(self.spec.meshes):
+                data["meshes"][i]["stiffness"] = {"model": m.stiffness.model, **_jsonable(m.stiffness.params)}
+                data["meshes"][i]["deviations"] = [
+                    {"model": d.model, **_jsonable(d.params)} for d in m.deviations
+                ]
+            text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+            self._cache["hash"] = hashlib.sha256(text.encode()).hexdigest()[:16]
+        return self._cache["hash"]
+
+    def replace(self, changes: Mapping[str, Any]) -> Model:
+        """A new validated model with fields changed, by path (``meshes[0].deviations[0].depth``)."""
+        raw = copy.deepcopy(self.raw)
+        for path, value in changes.items():
+            set_field(raw, path, value, self.source)
+        return load(raw, source=self.source)
+
+    def __repr__(self) -> str:
+        s = self.spec
+        return (
+            f"<gearframe.Model {s.name!r}: {len(s.shafts)} shafts, {len(s.gears)} gears, "
+            f"{len(s.meshes)} meshes, hash {self.content_hash}>"
+        )
+
+
+def _jsonable(params: Mapping[str, Any]) -> dict[str, Any]:
+    out = {}
+    for k, v in params.items():
+        if hasattr(v, "tolist"):
+            v = v.tolist()
+        out[k] = v
+    return out
+
+
+def _loc_to_path(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("function-after", "function-before", "list", "float", "str", "int"):
+            continue
+        elif isinstance(part, str) and ("[" in part or part.startswith("function")):
+            continue
+        else:
+            out += ("." if out else "") + str(part)
+    return out.replace("schema_", "schema")
+
+
+def _explain(err: Mapping[str, Any]) -> str:
+    kind = err.get("type", "")
+    msg = str(err.get("msg", "invalid value"))
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    if kind == "missing":
+        return "missing required field"
+    if kind == "extra_forbidden":
+        return "unknown field (not part of schema gearframe/1)"
+    if kind == "literal_error" and err.get("loc", ("",))[0] == "schema":
+        return f"unsupported schema {err.get('input')!r}; expected {SCHEMA_VERSION!r}"
+    inp = err.get("input")
+    if kind not in ("missing",) and not isinstance(inp, (dict, list)):
+        msg += f" (got {inp!r})"
+    return msg
+
+
+def _read(path_or_dict: str | os.PathLike | Mapping[str, Any]) -> tuple[dict[str, Any], str]:
+    if isinstance(path_or_dict, Mapping):
+        return copy.deepcopy(dict(path_or_dict)), "<dict>"
+    path = Path(path_or_dict)
+    src = path.name
+    if not path.exists():
+        raise InputError(f"file not found: {path}", src)
+    if path.is_dir():
+        raise InputError(f"is a directory, expected a .toml model file: {path}", src)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read file: {exc}", src) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"TOML syntax error: {exc}", src) from None
+    return data, src
+
+
+def load(path_or_dict: str | os.PathLike | Mapping[str, Any] | Model, source: str | None = None) -> Model:
+    """Parse and validate a model file or mapping; every user error is an :class:`InputError`."""
+    if isinstance(path_or_dict, Model):
+        return path_or_dict
+    if isinstance(path_or_dict, str) and "\n" not in path_or_dict and path_or_dict in catalog_names():
+        path_or_dict = catalog_path(path_or_dict)
+    raw, src = _read(path_or_dict)
+    src = source or src
+    if "schema" not in raw:
+        raise InputError(f"missing field 'schema' (expected schema = {SCHEMA_VERSION!r})", f"{src}: schema")
+    if raw.get("schema") != SCHEMA_VERSION:
+        raise InputError(
+            f"unsupported schema {raw.get('schema')!r}; this gearframe reads {SCHEMA_VERSION!r}", f"{src}: schema"
+        )
+    try:
+        spec = ModelSpec.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise InputError(_explain(err), f"{src}: {_loc_to_path(err['loc'])}") from None
+    except InputError as exc:  # raised inside a validator without a location
+        raise exc.at(src) from None
+    except (TypeError, ValueError) as exc:
+        raise InputError(str(exc), src) from None
+    try:
+        check_references(spec)
+    except InputError as exc:
+        raise exc.at(src) from None
+    return Model(spec=spec, raw=raw, source=src)
+
+
+def check_references(spec: ModelSpec) -> None:
+    """Resolve every cross-reference and validate plugin parameters (raises InputError)."""
+    shafts = {}
+    for i, s in enumerate(spec.shafts):
+        if s.name in shafts:
+            raise InputError(f"duplicate shaft name {s.name!r}", f"shafts[{i}].name")
+        if s.material not in spec.materials:
+            raise InputError(f"unknown material {s.material!r}; {suggest(s.material, spec.materials)}",
+                             f"shafts[{i}].material")
+        shafts[s.name] = s
+
+    def node_ref(table: str, i: int, item: Any) -> None:
+        if item.shaft not in shafts:
+            raise InputError(f"unknown shaft {item.shaft!r}; {suggest(item.shaft, shafts)}", f"{table}[{i}].shaft")
+        n = shafts[item.shaft].n_nodes
+        if item.node >= n:
+            raise InputError(f"node {item.node} out of range: shaft {item.shaft!r} has nodes 0..{n - 1}",
+                             f"{table}[{i}].node")
+
+    for table in ("disks", "bearings", "couplings", "gears", "elements"):
+        for i, item in enumerate(getattr(spec, table)):
+            node_ref(table, i, item)
+
+    gears: dict[str, int] = {}
+    for i, g in enumerate(spec.gears):
+        if g.name in gears or g.name in shafts:
+            raise InputError(f"duplicate name {g.name!r}", f"gears[{i}].name")
+        gears[g.name] = i
+
+    names: set[str] = set()
+    for i, m in enumerate(spec.meshes):
+        p = f"meshes[{i}]"
+        if m.name in names:
+            raise InputError(f"duplicate mesh name {m.name!r}", f"{p}.name")
+        names.add(m.name)
+        for role in ("pinion", "gear"):
+            ref = getattr(m, role)
+            if ref not in gears:
+                raise InputError(f"unknown gear {ref!r}; {suggest(ref, gears)}", f"{p}.{role}")
+        if m.pinion == m.gear:
+            raise InputError("a gear cannot mesh with itself", f"{p}.gear")
+        gp, gg = spec.gears[gears[m.pinion]], spec.gears[gears[m.gear]]
+        if gp.shaft == gg.shaft:
+            raise InputError(f"pinion and gear are both on shaft {gp.shaft!r}", f"{p}.gear")
+        _bind_plugin("stiffness", m.stiffness, f"{p}.stiffness")
+        cls = plugins.get("stiffness", m.stiffness.model)
+        flanks = gp.has_flanks and gg.has_flanks
+        if getattr(cls, "needs_flank_geometry", True) and not flanks:
+            raise InputError(
+                f"stiffness model {m.stiffness.model!r} needs flank geometry (normal_module) on both gears; "
+                "use { model = \"constant\", value = \"…\" } for gears given only by their circles",
+                f"{p}.stiffness.model",
+            )
+        if flanks and abs(gp.normal_module - gg.normal_module) > 1e-12:
+            raise InputError("pinion and gear have different normal modules", f"{p}.gear")
+        if flanks and abs(gp.helix_angle - gg.helix_angle) > 1e-9:
+            raise InputError("pinion and gear of an external mesh need equal helix angles", f"{p}.gear")
+        if flanks and gp.helix_angle > 0 and gp.hand == gg.hand:
+            raise InputError("external helical gears need opposite hands (one right, one left)", f"{p}.gear")
+        for j, d in enumerate(m.deviations):
+            if d.raw_params().get("member") not in (None, "pinion", "gear", "both"):
+                raise InputError("member must be 'pinion', 'gear' or 'both'", f"{p}.deviations[{j}].member")
+            _bind_plugin("deviations", d, f"{p}.deviations[{j}]")
+            if not flanks and d.model not in ("eccentricity", "pitch_error"):
+                raise InputError(f"deviation {d.model!r} needs flank geometry on both gears",
+                                 f"{p}.deviations[{j}].model")
+
+    for i, e in enumerate(spec.elements):
+        try:
+            cls = plugins.get("elements", e.type)
+        except InputError as exc:
+            raise InputError(exc.message, f"elements[{i}].type") from None
+        e.params = cls.validate_parameters(dict(e.model_extra or {}), f"elements[{i}]")
+
+    op = spec.operation
+    if op.driver not in shafts:
+        raise InputError(f"unknown shaft {op.driver!r}; {suggest(op.driver, shafts)}", "operation.driver")
+    if spec.meshes:
+        on_mesh = {spec.gears[gears[m.pinion]].shaft for m in spec.meshes} | {
+            spec.gears[gears[m.gear]].shaft for m in spec.meshes}
+        if op.driver not in on_mesh:
+            raise InputError(f"driver shaft {op.driver!r} carries no meshing gear", "operation.driver")
+    _check_connected(spec, gears)
+    try:
+        solver_cls = plugins.get("solvers", spec.solver.name)
+    except InputError as exc:
+        raise InputError(exc.message, "solver.name") from None
+    solver_cls.validate_parameters(spec.solver.options(), "solver")
+    if isinstance(spec.damping.modal, list) and len(spec.damping.modal) < spec.solver.modes:
+        raise InputError(
+            f"{len(spec.damping.modal)} modal damping factors given for {spec.solver.modes} modes", "damping.modal")
+
+
+def _bind_plugin(group: str, cfg: Any, path: str) -> None:
+    try:
+        cls = plugins.get(group, cfg.model)
+    except InputError as exc:
+        raise InputError(exc.message, f"{path}.model") from None
+    cfg.params = cls.validate_parameters(cfg.raw_params(), path)
+
+
+def _check_connected(spec: ModelSpec, gears: dict[str, int]) -> None:
+    """Every shaft must be reachable from the driver through meshes (one gear train)."""
+    adj: dict[str, set[str]] = {s.name: set() for s in spec.shafts}
+    for m in spec.meshes:
+        a, b = spec.gears[gears[m.pinion]].shaft, spec.gears[gears[m.gear]].shaft
+        adj[a].add(b)
+        adj[b].add(a)
+    seen, todo = set(), [spec.operation.driver]
+    while todo:
+        s = todo.pop()
+        if s not in seen:
+            seen.add(s)
+            todo.extend(adj[s] - seen)
+    for i, s in enumerate(spec.shafts):
+        if s.name not in seen:
+            raise InputError(f"shaft {s.name!r} is not connected to the driver through any mesh",
+                             f"shafts[{i}].name")
+
+
+def set_field(raw: dict[str, Any], path: str, value: Any, source: str = "") -> None:
+    """Set ``raw[path] = value`` for a dotted/indexed field path like ``meshes[0].cells``."""
+    import re
+
+    tokens = re.findall(r"[^.\[\]]+|\[\d+\]", path)
+    if not tokens:
+        raise InputError(f"invalid field path {path!r}", source)
+    obj: Any = raw
+    for k, tok in enumerate(tokens):
+        last = k == len(tokens) - 1
+        key: Any = int(tok[1:-1]) if tok.startswith("[") else tok
+        where = f"{source}: {path}" if source else path
+        if isinstance(key, int):
+            if not isinstance(obj, list) or key >= len(obj):
+                raise InputError(f"index {key} out of range in field path", where)
+        elif not isinstance(obj, dict):
+            raise InputError(f"cannot descend into {tok!r}", where)
+        elif not last and key not in obj:
+            raise InputError(f"no field {tok!r} in the model; {suggest(tok, obj)}", where)
+        if last:
+            obj[key] = value
+        else:
+            obj = obj[key]
+
+
+def get_field(raw: Mapping[str, Any], path: str) -> Any:
+    import re
+
+    obj: Any = raw
+    for tok in re.findall(r"[^.\[\]]+|\[\d+\]", path):
+        obj = obj[int(tok[1:-1])] if tok.startswith("[") else obj[tok]
+    return obj
+
+
+def json_schema() -> dict[str, Any]:
+    """JSON Schema of model files, for editors' autocompletion."""
+    schema = ModelSpec.model_json_schema(by_alias=True, mode="validation")
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["$id"] = "https://gearframe.org/schema/gearframe-1.json"
+    return schema
+
+
+CATALOG_DIR = Path(__file__).resolve().parents[2] / "catalog"
+
+
+def catalog_names() -> list[str]:
+    """Names of the reference model files shipped in ``catalog/``."""
+    if not CATALOG_DIR.is_dir():
+        return []
+    return sorted(p.stem for p in CATALOG_DIR.glob("*.toml"))
+
+
+def catalog_path(name: str) -> Path:
+    p = CATALOG_DIR / f"{name}.toml"
+    if not p.exists():
+        raise InputError(f"no catalog system {name!r}; {suggest(name, catalog_names())}", "catalog")
+    return p

@@ -1,0 +1,256 @@
+"""Typed, validated model of a geared system (model file ``schema = "gearframe/1"``).
+
+Every quantity is stored as an SI float. Cross-references (materials, shafts,
+nodes, gears, plugins) are checked by :mod:`gearframe.model.load` after the
+fields themselves are valid.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from .quantities import (
+    Angle,
+    AngularSpeed,
+    Damping,
+    Density,
+    Inertia,
+    Length,
+    Mass,
+    PositiveLength,
+    Pressure,
+    Stiffness,
+    TiltDamping,
+    TiltStiffness,
+    Torque,
+)
+
+SCHEMA_VERSION = "gearframe/1"
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False, validate_default=True)
+
+
+class Material(Strict):
+    density: Density
+    young_modulus: Pressure
+    poisson_ratio: float | None = Field(default=None, gt=-1.0, lt=0.5)
+    shear_modulus: Pressure | None = None
+
+    @model_validator(mode="after")
+    def _one_of(self) -> Material:
+        if self.poisson_ratio is None and self.shear_modulus is None:
+            self.poisson_ratio = 0.3
+        if self.shear_modulus is None:
+            self.shear_modulus = self.young_modulus / (2.0 * (1.0 + self.poisson_ratio))
+        return self
+
+
+class Shaft(Strict):
+    name: str = Field(min_length=1)
+    material: str
+    lengths: list[PositiveLength] = Field(min_length=1)
+    outer_diameters: list[PositiveLength] | PositiveLength
+    inner_diameters: list[Length] | Length = 0.0
+    elements_per_segment: int = Field(default=1, ge=1, le=100)
+
+    @field_validator("lengths", mode="before")
+    @classmethod
+    def _listify(cls, v: Any) -> Any:
+        return [v] if isinstance(v, (str, int, float)) else v
+
+    @model_validator(mode="after")
+    def _per_segment(self) -> Shaft:
+        n = len(self.lengths)
+        for field in ("outer_diameters", "inner_diameters"):
+            v = getattr(self, field)
+            if not isinstance(v, list):
+                v = [v] * n
+            if len(v) == 1:
+                v = v * n
+            if len(v) != n:
+                raise ValueError(f"{field} has {len(v)} values but lengths has {n} segments")
+            setattr(self, field, v)
+        for i, (do, di) in enumerate(zip(self.outer_diameters, self.inner_diameters)):
+            if di >= do:
+                raise ValueError(f"segment {i}: inner diameter {di:g} m must be smaller than outer {do:g} m")
+        return self
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.lengths) + 1
+
+
+class NodeRef(Strict):
+    shaft: str
+    node: int = Field(ge=0)
+
+
+class Disk(NodeRef):
+    mass: Mass
+    polar_inertia: Inertia = 0.0
+    diametral_inertia: Inertia = 0.0
+
+
+class Bearing(NodeRef):
+    radial_stiffness: Stiffness | None = None
+    kxx: Stiffness | None = None
+    kyy: Stiffness | None = None
+    kxy: Stiffness = 0.0
+    kyx: Stiffness = 0.0
+    kzz: Stiffness = 0.0
+    ktilt: TiltStiffness = 0.0
+    cxx: Damping = 0.0
+    cyy: Damping = 0.0
+    czz: Damping = 0.0
+    ctilt: TiltDamping = 0.0
+
+    @model_validator(mode="after")
+    def _radial(self) -> Bearing:
+        if self.kxx is None:
+            self.kxx = self.radial_stiffness
+        if self.kyy is None:
+            self.kyy = self.radial_stiffness
+        if self.kxx is None or self.kyy is None:
+            raise ValueError("give kxx and kyy, or radial_stiffness")
+        return self
+
+
+class Coupling(NodeRef):
+    inertia: Inertia
+    torsional_stiffness: TiltStiffness
+    torsional_damping: TiltDamping = 0.0
+
+
+class Gear(NodeRef):
+    name: str = Field(min_length=1)
+    teeth: int = Field(gt=0, le=10000)
+    normal_module: PositiveLength | None = None
+    face_width: PositiveLength | None = None
+    normal_pressure_angle: Angle = 0.3490658503988659  # 20 deg
+    helix_angle: Angle = 0.0
+    hand: Literal["right", "left"] | None = None
+    addendum_coefficient: float = Field(default=1.0, ge=0, le=3)
+    dedendum_coefficient: float = Field(default=1.25, ge=0, le=3)
+    profile_shift: float = Field(default=0.0, ge=-2, le=2)
+    bore_diameter: Length = 0.0
+    mass: Mass | None = None
+    polar_inertia: Inertia | None = None
+    diametral_inertia: Inertia | None = None
+    base_diameter: PositiveLength | None = None
+    pitch_diameter: PositiveLength | None = None
+
+    @model_validator(mode="after")
+    def _geometry(self) -> Gear:
+        import math
+
+        if not (0 < self.normal_pressure_angle < math.radians(45)):
+            raise ValueError("normal_pressure_angle must lie between 0 and 45 deg")
+        if abs(self.helix_angle) >= math.radians(45):
+            raise ValueError("helix_angle must lie within ±45 deg")
+        if self.normal_module is None and self.base_diameter is None and self.pitch_diameter is None:
+            raise ValueError("give normal_module (flank geometry), or base_diameter or pitch_diameter")
+        if self.hand is None:
+            self.hand = "right" if self.helix_angle >= 0 else "left"
+        self.helix_angle = abs(self.helix_angle)
+        return self
+
+    @property
+    def has_flanks(self) -> bool:
+        return self.normal_module is not None
+
+
+class PluginConfig(Strict):
+    """``{ model = "<plugin name>", … }``; parameters are validated by the plugin."""
+
+    model_config = ConfigDict(extra="allow")
+    model: str = Field(min_length=1)
+    params: dict[str, Any] = Field(default_factory=dict, exclude=True)
+
+    def raw_params(self) -> dict[str, Any]:
+        return dict(self.model_extra or {})
+
+
+class Mesh(Strict):
+    name: str = Field(min_length=1)
+    pinion: str
+    gear: str
+    center_line_angle: Angle = 0.0
+    center_distance: PositiveLength | None = None
+    stiffness: PluginConfig = Field(default_factory=lambda: PluginConfig(model="iso6336"))
+    cells: int = Field(default=20, ge=1, le=2000)
+    deviations: list[PluginConfig] = Field(default_factory=list)
+
+
+class SpeedRange(Strict):
+    start: AngularSpeed = 10.0
+    stop: AngularSpeed = 1600.0
+    num: int = Field(default=160, ge=1, le=100000)
+
+    @model_validator(mode="after")
+    def _order(self) -> SpeedRange:
+        if self.start <= 0 or self.stop <= 0:
+            raise ValueError("speeds must be > 0 rad/s")
+        if self.stop < self.start:
+            raise ValueError("stop must be >= start")
+        return self
+
+
+class Operation(Strict):
+    driver: str
+    torque: Torque
+    rotation: Literal["positive", "negative"] = "positive"
+    speed: SpeedRange = Field(default_factory=SpeedRange)
+
+
+class DampingSpec(Strict):
+    modal: float | list[float] = 0.1
+
+    @field_validator("modal")
+    @classmethod
+    def _range(cls, v: float | list[float]) -> float | list[float]:
+        vals = v if isinstance(v, list) else [v]
+        if not vals or any(not (0 <= x < 1) for x in vals):
+            raise ValueError("modal damping factors must lie in [0, 1)")
+        return v
+
+
+class SolverSpec(Strict):
+    model_config = ConfigDict(extra="allow")
+    name: str = "ism"
+    modes: int = Field(default=25, ge=1, le=5000)
+    samples_per_mesh_period: int = Field(default=64, ge=4, le=4096)
+
+    def options(self) -> dict[str, Any]:
+        return dict(self.model_extra or {})
+
+
+class ElementSpec(Strict):
+    """A third-party element (``[[elements]]``, ``type`` = an element plugin)."""
+
+    model_config = ConfigDict(extra="allow")
+    type: str
+    shaft: str
+    node: int = Field(ge=0)
+    params: dict[str, Any] = Field(default_factory=dict, exclude=True)
+
+
+class ModelSpec(Strict):
+    model_config = ConfigDict(extra="forbid", title="gearframe model file (schema gearframe/1)")
+    schema_: Literal["gearframe/1"] = Field(alias="schema")
+    name: str = Field(min_length=1)
+    description: str = ""
+    materials: dict[str, Material] = Field(min_length=1)
+    shafts: list[Shaft] = Field(min_length=1)
+    disks: list[Disk] = Field(default_factory=list)
+    bearings: list[Bearing] = Field(default_factory=list)
+    couplings: list[Coupling] = Field(default_factory=list)
+    gears: list[Gear] = Field(default_factory=list)
+    meshes: list[Mesh] = Field(default_factory=list)
+    elements: list[ElementSpec] = Field(default_factory=list)
+    operation: Operation
+    damping: DampingSpec = Field(default_factory=DampingSpec)
+    solver: SolverSpec = Field(default_factory=SolverSpec)
