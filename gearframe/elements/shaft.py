@@ -218,7 +218,10 @@ class TimoshenkoShaft(ElementType):
     @classmethod
     def validate_parameters(cls, raw: Mapping[str, Any], path: str = "") -> dict[str, Any]:
         out = super().validate_parameters(raw, path)
-        where = (lambda k: f"{path}.{k}" if path else k)
+
+        def where(key: str) -> str:
+            return f"{path}.{key}" if path else key
+
         if out["length"] <= 0:
             raise InputError("must be > 0", where("length"))
         if out["outer_diameter"] <= out["inner_diameter"]:
