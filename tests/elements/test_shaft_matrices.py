@@ -181,3 +181,42 @@ def test_invalid_geometry(bad):
     args.update(bad)
     with pytest.raises(ValueError):
         timoshenko_beam_matrices(**args)
+
+
+def _interdependent_shapes(xi: float, L: float, P: float):
+    """Friedman & Kosmatka (1993) shape functions of w and ψ, and derivatives d/dz."""
+    c = 1 / (1 + P)
+    Nw = np.array([c * (2 * xi**3 - 3 * xi**2 - P * xi + 1 + P),
+                   c * L * (xi**3 - (2 + P / 2) * xi**2 + (1 + P / 2) * xi),
+                   c * (-2 * xi**3 + 3 * xi**2 + P * xi),
+                   c * L * (xi**3 - (1 - P / 2) * xi**2 - (P / 2) * xi)])  # fmt: skip
+    dNw = np.array([c * (6 * xi**2 - 6 * xi - P),
+                    c * L * (3 * xi**2 - (4 + P) * xi + 1 + P / 2),
+                    c * (-6 * xi**2 + 6 * xi + P),
+                    c * L * (3 * xi**2 - (2 - P) * xi - P / 2)]) / L  # fmt: skip
+    Np = np.array([6 * c / L * (xi**2 - xi), c * (3 * xi**2 - (4 + P) * xi + 1 + P),
+                   -6 * c / L * (xi**2 - xi), c * (3 * xi**2 - (2 - P) * xi)])  # fmt: skip
+    dNp = np.array([6 * c / L * (2 * xi - 1), c * (6 * xi - (4 + P)),
+                    -6 * c / L * (2 * xi - 1), c * (6 * xi - (2 - P))]) / L  # fmt: skip
+    return Nw, dNw, Np, dNp
+
+
+@pytest.mark.parametrize("L,di", [(0.02, 0.0), (0.15, 0.05), (1.0, 0.0)])
+def test_bending_block_equals_energy_integral_of_shape_functions(L, di):
+    """Independent derivation: M = ∫ρA NwᵀNw + ρI NψᵀNψ, K = ∫EI Nψ'ᵀNψ' + κGA γᵀγ (Gauss, 8 pts)."""
+    do = 0.08
+    A, I, _ = section_properties(do, di)
+    kap = hutchinson_shear_coefficient(NU, di / do)
+    P = 12 * E * I / (kap * G * A * L**2)
+    x, w = np.polynomial.legendre.leggauss(8)
+    Mref = np.zeros((4, 4))
+    Kref = np.zeros((4, 4))
+    for xi, wq in zip((x + 1) / 2, w * L / 2):
+        Nw, dNw, Np, dNp = _interdependent_shapes(xi, L, P)
+        Mref += wq * (RHO * A * np.outer(Nw, Nw) + RHO * I * np.outer(Np, Np))
+        g = dNw - Np
+        Kref += wq * (E * I * np.outer(dNp, dNp) + kap * G * A * np.outer(g, g))
+    M, K = timoshenko_beam_matrices(L, **section(di=di))
+    xz = [0, 4, 6, 10]
+    np.testing.assert_allclose(M[np.ix_(xz, xz)], Mref, rtol=1e-12, atol=1e-14 * abs(Mref).max())
+    np.testing.assert_allclose(K[np.ix_(xz, xz)], Kref, rtol=1e-12, atol=1e-14 * abs(Kref).max())
