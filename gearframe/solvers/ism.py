@@ -1,0 +1,200 @@
+"""Iterative spectral method (ISM), paper §4.3, eq. (23)–(32).
+
+Each modal equation (23) m_α δ̈_α + c_α δ̇_α + k_α δ_α = f_α − Σ_s Δk_s ⟨G_φs δ⟩_α
+is written on the discrete spectrum of the base period (harmonics ω_k = kΩ,
+Ω = 2π/T) and solved by the relaxed fixed point
+
+    D_α⁽⁰⁾ = T_α F_α                                                  (25)
+    D_α⁽ᴸ⁾ = T_α {F_α − Σ_s ΔK_s ⊗ ⟨G_φs D⁽ᴸ⁻¹⁾⟩_α}                     (26)
+    D_α⁽ᴸ⁾ ⇐ (1 − σ) D_α⁽ᴸ⁾ + σ D_α⁽ᴸ⁻¹⁾                               (27, 28)
+
+with T_α(ω) = 1 / (k_α − ω² m_α + j ω c_α) (our spectra use e^{+jωt}, the
+paper's eq. 24 the conjugate convention), until R_α = |ED_α⁽ᴸ⁾ − ED_α⁽ᴸ⁻¹⁾| /
+ED_α⁽ᴸ⁻¹⁾ < ε for every mode (29). The spectra are filtered (§4.3): components
+above f_max = n_f × max mesh frequency are dropped, and so are components whose
+share of a signal's energy is below ``energy_threshold`` (initial excitation
+spectra and every iterate). The products of convolution are the finite sums
+(30)–(32) over retained components, or zero-padded FFTs (same numbers).
+
+Modal form: when M and K are not diagonal, the problem is projected on the
+modes of K φ = ω² M φ and the damping is reduced to the diagonal of Φᵀ C Φ
+(Basile's hypothesis, §4.1); ``info["damping_coupling"]`` measures what was
+dropped (0 for modal or proportional damping).
+
+The fixed point of the unfiltered iteration (``energy_threshold=0``) is exactly
+Hill's harmonic balance truncated at f_max (see :mod:`.hill`). Stability is
+not decided by convergence: the Floquet multipliers of the homogeneous problem
+(:mod:`.floquet`) give ``stable``; a converged fixed point inside a parametric
+instability zone comes back with ``stable=False``.
+
+References
+----------
+Velex, P. and Ajmi, M. (paper in ``shared/seed``), §4.3; Perret-Liaudet, J.
+(1996) J. Sound Vib. 196(2), 165–177 (spectral iterations).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..errors import InputError
+from ..plugins.base import Param, Solution
+from .common import PeriodicSolver, check_problem, contact_info, stability
+from .modal import ModalForm, modal_form
+from .problem import ParametricProblem
+from .spectral import ConvolutionProduct, FFTProduct, energy_filter, spectrum, synthesis, weights
+
+#: an iterate whose mean square grows by this factor over the initial one is divergent
+_DIVERGENCE = 1e8
+
+
+def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndarray]], beta: float) -> np.ndarray:
+    """One Anderson (type II) mixing step on real vectors x, g = G(x); ``hist`` holds (x, f=g−x)."""
+    f = g - x
+    if not hist:
+        return x + beta * f
+    dX = np.stack([x - h[0] for h in hist], axis=1)
+    dF = np.stack([f - h[1] for h in hist], axis=1)
+    gamma, *_ = np.linalg.lstsq(dF, f, rcond=1e-12)
+    return x + beta * f - (dX + beta * dF) @ gamma
+
+
+class IterativeSpectralMethod(PeriodicSolver):
+    """Iterative spectral method (paper §4.3): relaxed fixed point on the filtered discrete spectrum."""
+
+    name: ClassVar[str] = "ism"
+    description: ClassVar[str] = "Iterative spectral method (fixed point on filtered spectra, §4.3)"
+    parameters: ClassVar[dict[str, Param]] = {
+        "tolerance": Param(None, 1e-6, "convergence threshold ε on R_α (eq. 29) and on the relative change of the spectra [-]", minimum=0.0),
+        "relaxation": Param(None, 0.2, "relaxation factor σ of eq. (27–28); the paper uses 0.2 for spur gears [-]", minimum=0.0, maximum=0.95),
+        "energy_threshold": Param(None, 0.01, "energy share below which a spectral component is dropped (§4.3, 1 %) [-]; 0 keeps all", minimum=0.0, maximum=1.0),
+        "n_f": Param(None, 10.0, "f_max = n_f × max mesh frequency (§4.3) [-]", minimum=0.0),
+        "max_iterations": Param(None, 200, "maximum number of iterations", kind="int", minimum=1),
+        "acceleration": Param(None, "none", "'none' (relaxation, eq. 27–28) or 'anderson' mixing on the same fixed point", kind="str", choices=("none", "anderson")),
+        "anderson_memory": Param(None, 8, "number of previous iterates Anderson mixing uses", kind="int", minimum=1),
+        "product": Param(None, "convolution", "products of convolution by 'convolution' (eq. 32 sums) or 'fft'", kind="str", choices=("convolution", "fft")),
+        "criterion": Param(None, "energy+spectrum", "'energy' (eq. 29 only) or 'energy+spectrum' (also the relative change of the spectra)", kind="str", choices=("energy", "energy+spectrum")),
+        "stability": Param(None, True, "compute the Floquet multipliers (stable)", kind="bool"),
+        "floquet_substeps": Param(None, 1, "sub-intervals per sample in the Floquet monodromy", kind="int", minimum=1),
+    }
+
+    # -- public ------------------------------------------------------------
+    def solve_batch(self, problems: Sequence[ParametricProblem], **options: Any) -> list[Solution]:
+        """Solve problems that differ only in period and force, vectorised over a speed axis."""
+        problems = [check_problem(p) for p in problems]
+        if not problems:
+            return []
+        for i, p in enumerate(problems[1:], 1):
+            if not problems[0].same_structure(p):
+                raise InputError("solve_batch needs problems that differ only in period and force", f"problems[{i}]")
+        opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
+        return self._run(problems, **opts)
+
+    def _solve(self, problem: ParametricProblem, **options: Any) -> Solution:
+        return self._run([check_problem(problem)], **options)[0]
+
+    # -- the iteration -----------------------------------------------------
+    def _run(self, problems: list[ParametricProblem], **o: Any) -> list[Solution]:
+        p0 = problems[0]
+        N, S = p0.n_samples, p0.n_meshes
+        mf: ModalForm = modal_form(p0)
+        # f_max in harmonics of the base period: n_f × f_mesh × T is speed independent
+        K = int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9))
+        K = min(K, (N - 1) // 2)
+        periods = np.array([p.period for p in problems])
+        om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
+        Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
+        thr = o["energy_threshold"]
+        F = spectrum(np.stack([mf.to_modal(p.force) for p in problems]), K)  # (P, n, K+1)
+        F = np.where(energy_filter(F, thr), F, 0)
+        dK = spectrum(p0.stiffness_variation, K)  # (S, K+1)
+        dK = np.where(energy_filter(dK, thr), dK, 0)
+        product = (ConvolutionProduct if o["product"] == "convolution" else FFTProduct)(dK)
+        w = weights(K)
+
+        def G_of(D: np.ndarray) -> np.ndarray:
+            """The right-hand side of eq. (26) for iterates D (P', n, K+1)."""
+            if S == 0:
+                return Tf_act * F_act
+            R = np.nonzero(np.any(D != 0, axis=(0, 1)))[0]
+            Y = np.einsum("sab,pbk->psak", mf.G, D)
+            Z = product(Y, R)
+            return Tf_act * (F_act - Z)
+
+        def filt(D: np.ndarray) -> np.ndarray:
+            return np.where(energy_filter(D, thr), D, 0)
+
+        P = len(problems)
+        D = filt(Tf * F)  # eq. (25)
+        E0 = np.einsum("k,pak->p", w, np.abs(D) ** 2)
+        active = np.ones(P, dtype=bool)
+        converged = np.zeros(P, dtype=bool)
+        diverged = np.zeros(P, dtype=bool)
+        iterations = np.zeros(P, dtype=int)
+        residuals: list[list[float]] = [[] for _ in range(P)]
+        hist: list[list[tuple[np.ndarray, np.ndarray]]] = [[] for _ in range(P)]
+        sigma, tol = o["relaxation"], o["tolerance"]
+        if S == 0 or not np.any(dK):
+            converged[:] = True
+            active[:] = False
+        for it in range(1, o["max_iterations"] + 1):
+            if not active.any():
+                break
+            idx = np.nonzero(active)[0]
+            Tf_act, F_act = Tf[idx], F[idx]
+            Dold = D[idx]
+            Dnew = G_of(Dold)  # eq. (26)
+            if o["acceleration"] == "anderson":
+                out = np.empty_like(Dnew)
+                for j, pi in enumerate(idx):
+                    x = Dold[j].view(float).ravel()
+                    g = Dnew[j].view(float).ravel()
+                    out[j] = _anderson(x, g, hist[pi], 1 - sigma).view(complex).reshape(Dnew[j].shape)
+                    hist[pi].append((x.copy(), g - x))
+                    if len(hist[pi]) > o["anderson_memory"]:
+                        hist[pi].pop(0)
+                Dnew = out
+            else:
+                Dnew = (1 - sigma) * Dnew + sigma * Dold  # eq. (27–28)
+            Dnew = filt(Dnew)
+            ED_new = np.einsum("k,pak->pa", w, np.abs(Dnew) ** 2)
+            ED_old = np.einsum("k,pak->pa", w, np.abs(Dold) ** 2)
+            sig = ED_old > 1e-24 * ED_old.max(axis=1, keepdims=True)
+            Ra = np.where(sig, np.abs(ED_new - ED_old) / np.where(sig, ED_old, 1), 0).max(axis=1)  # eq. (29)
+            change = np.sqrt(np.einsum("k,pak->p", w, np.abs(Dnew - Dold) ** 2) / np.maximum(ED_new.sum(axis=1), 1e-300))
+            res = Ra if o["criterion"] == "energy" else np.maximum(Ra, change)
+            D[idx] = Dnew
+            for j, pi in enumerate(idx):
+                residuals[pi].append(float(res[j]))
+                iterations[pi] = it
+            bad = ~np.isfinite(res) | (ED_new.sum(axis=1) > _DIVERGENCE * np.maximum(E0[idx], 1e-300))
+            done = res < tol
+            converged[idx[done & ~bad]] = True
+            diverged[idx[bad]] = True
+            active[idx[done | bad]] = False
+        out: list[Solution] = []
+        for i, p in enumerate(problems):
+            q = synthesis(D[i], N)
+            resp = mf.to_problem(q)
+            info: dict[str, Any] = {
+                "harmonics": K,
+                "f_max": K / p.period,
+                "retained": int(np.count_nonzero(np.any(D[i] != 0, axis=0))),
+                "retained_stiffness": int(np.count_nonzero(np.any(dK != 0, axis=0))),
+                "damping_coupling": mf.damping_coupling,
+                "diverged": bool(diverged[i]),
+                "spectrum": mf.to_problem(D[i]) if mf.transformed else D[i].copy(),
+            }
+            stable = None
+            if o["stability"]:
+                stable, fl = stability(p, o["floquet_substeps"])
+                info.update(fl)
+                info["instability"] = bool(not converged[i] and not stable)
+            if not np.all(np.isfinite(resp)):
+                resp = np.full_like(resp, np.nan)
+            info.update(contact_info(p, resp) if np.all(np.isfinite(resp)) else {})
+            out.append(Solution(resp, bool(converged[i]), int(iterations[i]), stable, residuals[i], info))
+        return out

@@ -1,0 +1,125 @@
+"""Discrete spectra, the energy filter and the products of convolution of the ISM (§4.2–4.3).
+
+Spectra are one-sided complex Fourier coefficients over the base period T:
+x(t) = Σ_{k=-K..K} X_k e^{j k Ω t}, Ω = 2π/T, X_{-k} = conj(X_k), stored for
+k = 0..K (last axis). The product z = Δk·y of two real signals then has
+
+    Z_m = Σ_{h ≥ 0} ΔK_{m−h} Y_h + Σ_{h ≥ 1} ΔK_{m+h} conj(Y_h),       (eq. 30–32)
+
+which is the real/imaginary double sum of eq. (32) over the retained
+components. Two routes compute it: :class:`ConvolutionProduct` (the finite
+sums, as sparse matrices over the retained harmonics) and :class:`FFTProduct`
+(zero-padded FFTs, L ≥ 3K+1 points so that nothing aliases below K). Both give
+the same numbers to round-off.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.fft as sfft
+import scipy.sparse as sp
+
+
+def spectrum(x: np.ndarray, kmax: int) -> np.ndarray:
+    """One-sided coefficients X_0..X_kmax (..., kmax+1) of samples x (..., N); kmax < N/2."""
+    N = x.shape[-1]
+    return np.fft.rfft(x, axis=-1)[..., : kmax + 1] / N
+
+
+def synthesis(X: np.ndarray, N: int) -> np.ndarray:
+    """Real samples (..., N) of the one-sided spectrum X (..., K+1), K < N/2."""
+    return np.fft.irfft(X * N, n=N, axis=-1)
+
+
+def weights(kmax: int) -> np.ndarray:
+    """Parseval weights: mean square = Σ_k w_k |X_k|², w_0 = 1, w_k = 2."""
+    w = np.full(kmax + 1, 2.0)
+    w[0] = 1.0
+    return w
+
+
+def energy_filter(X: np.ndarray, threshold: float) -> np.ndarray:
+    """Keep-mask of the components whose share of the energy is ≥ ``threshold`` (§4.3, criterion i).
+
+    E(ω_k) = w_k |X_k|² / Σ w |X|² per signal (leading axes); threshold 0 keeps all.
+    """
+    if threshold <= 0:
+        return np.ones(X.shape, dtype=bool)
+    e = weights(X.shape[-1] - 1) * np.abs(X) ** 2
+    tot = e.sum(axis=-1, keepdims=True)
+    return (e >= threshold * tot) & (tot > 0)
+
+
+class ConvolutionProduct:
+    """Σ_s ΔK_s ⊗ Y_s by the finite double sums of eq. (32) over retained components.
+
+    ``dK`` (S, K+1) are the retained (filtered) stiffness spectra. ``__call__``
+    takes Y (..., S, n, K+1) and the retained harmonic indices R of Y (others
+    are zero) and returns Z (..., n, K+1).
+    """
+
+    def __init__(self, dK: np.ndarray) -> None:
+        self.dK = dK
+        self.S, K1 = dK.shape
+        self.K = K1 - 1
+        self._cache: dict[bytes, tuple[sp.csr_matrix, sp.csr_matrix]] = {}
+
+    def _matrices(self, R: np.ndarray) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+        key = R.tobytes()
+        if key in self._cache:
+            return self._cache[key]
+        K, S = self.K, self.S
+        two = np.concatenate([np.conj(self.dK[:, :0:-1]), self.dK], axis=1)  # k = -K..K
+        rows_a, cols_a, vals_a, rows_b, cols_b, vals_b = [], [], [], [], [], []
+        for s in range(S):
+            ks = np.nonzero(two[s])[0] - K  # retained two-sided harmonics of ΔK_s
+            if ks.size == 0:
+                continue
+            for i, h in enumerate(R):
+                m = ks + h  # ΔK_k Y_h lands at k + h
+                ok = (m >= 0) & (m <= K)
+                rows_a.append(np.full(ok.sum(), s * R.size + i))
+                cols_a.append(m[ok])
+                vals_a.append(two[s, ks[ok] + K])
+                if h >= 1:  # ΔK_k conj(Y_h) lands at k − h
+                    m = ks - h
+                    ok = (m >= 0) & (m <= K)
+                    rows_b.append(np.full(ok.sum(), s * R.size + i))
+                    cols_b.append(m[ok])
+                    vals_b.append(two[s, ks[ok] + K])
+        shape = (S * R.size, K + 1)
+
+        def build(r: list, c: list, v: list) -> sp.csr_matrix:
+            if not r:
+                return sp.csr_matrix(shape, dtype=complex)
+            return sp.csr_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=shape)
+
+        out = (build(rows_a, cols_a, vals_a), build(rows_b, cols_b, vals_b))
+        if len(self._cache) > 64:
+            self._cache.clear()
+        self._cache[key] = out
+        return out
+
+    def __call__(self, Y: np.ndarray, R: np.ndarray) -> np.ndarray:
+        A, B = self._matrices(R)
+        lead = Y.shape[:-3]
+        n = Y.shape[-2]
+        Yr = np.moveaxis(Y[..., R], -2, -3)  # (..., n, S, |R|)
+        Yr = Yr.reshape(-1, self.S * R.size)
+        Z = (A.T @ Yr.T).T + (B.T @ np.conj(Yr).T).T
+        return np.asarray(Z).reshape(*lead, n, self.K + 1)
+
+
+class FFTProduct:
+    """Σ_s ΔK_s ⊗ Y_s by products of zero-padded time signals (L ≥ 3K+1 points)."""
+
+    def __init__(self, dK: np.ndarray) -> None:
+        self.S, K1 = dK.shape
+        self.K = K1 - 1
+        self.L = sfft.next_fast_len(3 * self.K + 1, real=True)
+        self.dk_t = sfft.irfft(dK * self.L, n=self.L, axis=-1)  # (S, L)
+
+    def __call__(self, Y: np.ndarray, R: np.ndarray | None = None) -> np.ndarray:
+        y = sfft.irfft(Y * self.L, n=self.L, axis=-1)  # (..., S, n, L)
+        z = np.einsum("sl,...snl->...nl", self.dk_t, y)
+        return sfft.rfft(z, axis=-1)[..., : self.K + 1] / self.L
