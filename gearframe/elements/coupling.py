@@ -49,7 +49,9 @@ class Coupling(ElementType):
     parameters: ClassVar[dict[str, Param]] = {
         "inertia": Param(unit="kg*m^2", required=True, minimum=0, doc="rigid inertia on the far side"),
         "torsional_stiffness": Param(unit="N*m/rad", required=True, minimum=0, doc="coupling stiffness"),
-        "torsional_damping": Param(unit="N*m*s/rad", default="0 N*m*s/rad", minimum=0, doc="coupling damping"),
+        "torsional_damping": Param(
+            unit="N*m*s/rad", default="0 N*m*s/rad", minimum=0, doc="coupling damping"
+        ),
     }
 
     def dofs(self) -> list[tuple[int | str, str]]:  # type: ignore[override]

@@ -39,5 +39,7 @@ class Disk(ElementType):
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         p = self.params
-        M = disk_mass_matrix(p.get("mass") or 0.0, p.get("diametral_inertia") or 0.0, p.get("polar_inertia") or 0.0)
+        M = disk_mass_matrix(
+            p.get("mass") or 0.0, p.get("diametral_inertia") or 0.0, p.get("polar_inertia") or 0.0
+        )
         return M, np.zeros((6, 6)), np.zeros((6, 6))

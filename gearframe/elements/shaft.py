@@ -16,7 +16,7 @@ to the slope but the signs hold):
 Bending uses the exact-static-shape Timoshenko element with shear parameter
 Φ = 12EI/(κGAL²) and a consistent mass with translational and rotary
 inertia, as in Przemieniecki, *Theory of Matrix Structural Analysis*
-(McGraw-Hill, 1968, §5.6, §11.5) and Friedman & Kosmatka, "An improved
+(McGraw-Hill, 1968) and Friedman & Kosmatka, "An improved
 two-node Timoshenko beam finite element", *Computers & Structures* 47(3),
 473–481 (1993). Tip deflections of end-loaded cantilevers are exact.
 
@@ -110,7 +110,7 @@ def _bending_mass(rho_a: float, rho_i: float, length: float, phi: float) -> np.n
     m4 = (13 / 420 + 3 / 40 * p + 1 / 24 * p**2) * L
     m5 = (1 / 105 + 1 / 60 * p + 1 / 120 * p**2) * L**2
     m6 = (1 / 140 + 1 / 60 * p + 1 / 120 * p**2) * L**2
-    mt = rho_a * L * c * np.array(
+    mt = np.array(
         [
             [m1, m2, m3, -m4],
             [m2, m5, m4, -m6],
@@ -122,7 +122,7 @@ def _bending_mass(rho_a: float, rho_i: float, length: float, phi: float) -> np.n
     r2 = (1 / 10 - 1 / 2 * p) * L
     r3 = (2 / 15 + 1 / 6 * p + 1 / 3 * p**2) * L**2
     r4 = (-1 / 30 - 1 / 6 * p + 1 / 6 * p**2) * L**2
-    mr = rho_i / L * c * np.array(
+    mr = np.array(
         [
             [r1, r2, -r1, r2],
             [r2, r3, -r2, r4],
@@ -130,7 +130,8 @@ def _bending_mass(rho_a: float, rho_i: float, length: float, phi: float) -> np.n
             [r2, r4, -r2, r3],
         ]
     )
-    return mt + mr
+    # translational + rotary parts of the consistent mass (Przemieniecki 1968; Friedman & Kosmatka 1993)
+    return (rho_a * L * c) * mt + (rho_i / L * c) * mr
 
 
 def timoshenko_beam_matrices(
@@ -244,7 +245,8 @@ class TimoshenkoShaft(ElementType):
             p["outer_diameter"],
             p.get("inner_diameter") or 0.0,
             p["young_modulus"],
-            p["shear_modulus"] if p.get("shear_modulus") is not None
+            p["shear_modulus"]
+            if p.get("shear_modulus") is not None
             else p["young_modulus"] / (2.0 * (1.0 + p["poisson_ratio"])),
             p["density"],
             p.get("shear_coefficient"),
