@@ -1,4 +1,10 @@
-"""gearframe — dynamics of single- and multi-stage geared systems."""
+"""gearframe — dynamics of single- and multi-stage geared systems.
+
+The method of Velex & Ajmi's multi-mesh spectral paper: a modular finite-element
+model with a thin-slice mesh interface, shape deviations and mounting errors,
+quasi-static excitations, a pseudo-modal reduction and the iterative spectral
+method, checked against Newmark time-stepping with a normal-contact algorithm.
+"""
 
 from __future__ import annotations
 
@@ -13,4 +19,29 @@ try:
 except PackageNotFoundError:  # pragma: no cover
     __version__ = "0+unknown"
 
-__all__ = ["InputError", "SolverError", "Q_", "ureg", "plugins", "__version__"]
+__all__ = ["InputError", "SolverError", "Q_", "ureg", "plugins", "solvers", "load", "mesh_report", "modal",
+           "quasi_static", "run", "sweep", "ParametricProblem", "Model", "__version__"]
+
+
+def __getattr__(name: str):  # lazy: importing gearframe stays cheap for the CLI
+    if name in ("mesh_report", "modal", "quasi_static", "run"):
+        from . import api
+
+        return getattr(api, name)
+    if name == "sweep":
+        from .analysis.sweep import sweep
+
+        return sweep
+    if name in ("load", "Model"):
+        from . import model
+
+        return getattr(model, name)
+    if name == "ParametricProblem":
+        from .solvers.problem import ParametricProblem
+
+        return ParametricProblem
+    if name == "solvers":
+        import importlib
+
+        return importlib.import_module(".solvers", __name__)
+    raise AttributeError(f"module 'gearframe' has no attribute {name!r}")

@@ -1,1 +1,12 @@
-"""geometry."""
+"""Involute gear and gear-pair geometry."""
+
+from .involute import (
+    GearGeometry,
+    PairGeometry,
+    circle_pair,
+    involute,
+    inverse_involute,
+    pair_geometry,
+)
+
+__all__ = ["GearGeometry", "PairGeometry", "pair_geometry", "circle_pair", "involute", "inverse_involute"]

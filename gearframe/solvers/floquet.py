@@ -46,32 +46,50 @@ def _tree_product(E: np.ndarray) -> np.ndarray:
     return E[0]
 
 
-def state_matrices(problem: ParametricProblem, substeps: int = 1) -> tuple[np.ndarray, float, float]:
+def _midpoint(x: np.ndarray, substeps: int) -> np.ndarray:
+    """Linear periodic interpolation of samples x (N, ...) at the N·substeps sub-interval midpoints."""
+    N = x.shape[0]
+    m = N * substeps
+    pos = (np.arange(m) + 0.5) / substeps  # in units of samples
+    j0 = np.floor(pos).astype(int) % N
+    th = (pos - np.floor(pos)).reshape(-1, *([1] * (x.ndim - 1)))
+    return (1 - th) * x[j0] + th * x[(j0 + 1) % N]
+
+
+def state_matrices(
+    mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, period: float, substeps: int = 1
+) -> tuple[np.ndarray, float, float]:
     """Piecewise-constant state matrices A_j (N·substeps, 2n, 2n), the step [s] and ω_c [rad/s].
 
-    The stiffness of each sub-interval is the linear interpolation of the samples
-    at its midpoint (periodic wrap-around).
+    ``stiffness`` (N, n, n) [N/m] holds K(t_j); each sub-interval uses the
+    linear interpolation of the samples at its midpoint (periodic wrap-around).
     """
-    p = problem
-    n, N = p.n_dof, p.n_samples
-    m = N * substeps
-    x = (np.arange(m) + 0.5) / substeps  # midpoints in units of samples
-    j0 = np.floor(x).astype(int) % N
-    th = x - np.floor(x)
-    dk = (1 - th) * p.stiffness_variation[:, j0] + th * p.stiffness_variation[:, (j0 + 1) % N]
-    Kj = p.stiffness[None] + np.einsum("sj,snm->jnm", dk, p.mesh_matrices)
-    Minv = np.linalg.inv(p.mass)
-    wc = float(np.sqrt(max(abs(np.trace(p.stiffness)), 1e-300) / np.trace(p.mass)))
+    n = mass.shape[0]
+    Kj = _midpoint(stiffness, substeps)
+    m = Kj.shape[0]
+    Minv = np.linalg.inv(mass)
+    wc = float(np.sqrt(max(abs(np.trace(stiffness.mean(axis=0))), 1e-300) / np.trace(mass)))
     A = np.zeros((m, 2 * n, 2 * n))
     A[:, :n, n:] = wc * np.eye(n)
     A[:, n:, :n] = -(Minv @ Kj) / wc
-    A[:, n:, n:] = -Minv @ p.damping
-    return A, p.period / m, wc
+    A[:, n:, n:] = -Minv @ damping
+    return A, period / m, wc
+
+
+def floquet_samples(
+    mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, period: float, substeps: int = 1
+) -> FloquetResult:
+    """Floquet multipliers of M δ̈ + C δ̇ + K(t) δ = 0 from stiffness samples (N, n, n) [N/m]."""
+    A, dt, _ = state_matrices(mass, damping, stiffness, period, substeps)
+    mu = np.linalg.eigvals(_tree_product(sla.expm(A * dt)))
+    rho = float(np.abs(mu).max())
+    return FloquetResult(mu[np.argsort(-np.abs(mu))], rho, bool(rho < 1.0))
 
 
 def monodromy(problem: ParametricProblem, substeps: int = 1) -> np.ndarray:
     """Monodromy matrix Φ(T) (2n, 2n) of the scaled state [δ, δ̇/ω_c] (see module docstring)."""
-    A, dt, _ = state_matrices(problem, substeps)
+    p = problem
+    A, dt, _ = state_matrices(p.mass, p.damping, p.stiffness_samples(), p.period, substeps)
     return _tree_product(sla.expm(A * dt))
 
 
@@ -81,6 +99,5 @@ def floquet(problem: ParametricProblem, substeps: int = 1) -> FloquetResult:
     ``stable`` is True when max|μ| < 1 (asymptotic stability). A rigid-body mode
     (multiplier 1) therefore counts as not stable.
     """
-    mu = np.linalg.eigvals(monodromy(problem, substeps))
-    rho = float(np.abs(mu).max())
-    return FloquetResult(mu[np.argsort(-np.abs(mu))], rho, bool(rho < 1.0))
+    p = problem
+    return floquet_samples(p.mass, p.damping, p.stiffness_samples(), p.period, substeps)

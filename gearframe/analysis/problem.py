@@ -1,0 +1,147 @@
+"""Build the solver-facing :class:`~gearframe.ParametricProblem` from a model (§4.1).
+
+X = X̄o + Φ δ (eq. 21) with Φ the retained pseudo-modes (mass-normalised) of the
+time-averaged system, giving eq. 22:
+
+    [M_φ] δ̈ + [C_φ] δ̇ + [K_φ] δ + Σ_s Δk_s(t) [G_φs] δ
+        = Σ_s Φᵀ ( Ĥ_s(t) + (Σ_i k_si δe_s(M_i) H(Δso)) V̂_ms − Δk_s(t) [G_s] X̄o ).
+
+``reduced=False`` keeps every elastic mode, which is eq. 14 with the torsional
+rigid-body mode removed by the imposed input speed (the paper's Ω_in).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..solvers.problem import ContactModel, ParametricProblem
+from ..system.assemble import System, assemble
+from ..system.mean import mean_system
+from ..system.modal import modes, select_modes
+
+
+@dataclass
+class ProblemBuilder:
+    """Everything speed-independent, so that a sweep only rescales time."""
+
+    system: System
+    basis: np.ndarray  # (n, m) Φ
+    mode_index: np.ndarray
+    problem: ParametricProblem  # at unit driver speed (1 rad/s)
+    eccentric_force: np.ndarray | None  # (m, N) force per (rad/s)² of driver speed
+    dte_offset: np.ndarray  # (S,) V̂_ms·X̄o [m]
+    period_revs: float  # base period in driver revolutions
+
+    def at_speed(self, speed: float) -> ParametricProblem:
+        """The problem at driver speed ``speed`` [rad/s] (> 0)."""
+        if not speed > 0:
+            raise InputError(f"speed must be > 0 rad/s, got {speed!r}", "speed")
+        T = self.period_revs * 2 * math.pi / speed
+        changes = {"period": T, "mesh_frequencies": self.problem.mesh_frequencies * speed}
+        if self.eccentric_force is not None:
+            changes["force"] = self.problem.force + speed**2 * self.eccentric_force
+        return dataclasses.replace(self.problem, **changes)
+
+
+def _damping(spec, n_modes: int, override) -> np.ndarray:
+    z = spec.damping.modal if override is None else override
+    z = np.atleast_1d(np.asarray(z, dtype=float))
+    if z.size == 1:
+        return np.full(n_modes, float(z[0]))
+    if z.size < n_modes:
+        raise InputError(f"{z.size} modal damping factors for {n_modes} modes", "damping.modal")
+    return z[:n_modes]
+
+
+def builder(model, *, modes_count: int | None = None, reduced: bool = True, damping=None,
+            selection: str = "strain_energy", contact: bool = False) -> ProblemBuilder:
+    """Assemble, analyse and reduce once; cached per options on the system."""
+    system = assemble(model)
+    key = ("builder", modes_count, reduced, None if damping is None else tuple(np.atleast_1d(damping)),
+           selection, contact)
+    if key in system._cache:
+        return system._cache[key]
+    spec = system.model.spec
+    if not system.meshes:
+        raise InputError("the model has no mesh: nothing to excite", f"{system.model.source}: meshes")
+    ms = mean_system(system)
+    exc = ms.excitations
+    md = modes(system)
+    n_el = int((~md.rigid_body).sum())
+    m_req = spec.solver.modes if modes_count is None else int(modes_count)
+    if m_req < 1:
+        raise InputError("modes must be >= 1", "modes")
+    if reduced:
+        idx = select_modes(system, min(m_req, n_el), by=selection)
+    else:
+        idx = np.flatnonzero(~md.rigid_body)
+    Phi = md.shapes[:, idx]
+    m = Phi.shape[1]
+    w = 2 * np.pi * md.frequency[idx]
+    zeta = _damping(spec, m, damping)
+    mass = np.eye(m)
+    stiff = np.diag(w**2)
+    damp = np.diag(2 * zeta * w)
+    G_phi = np.einsum("ni,snm,mj->sij", Phi, ms.mesh_matrices, Phi)
+    dk = np.array([e.stiffness_variation for e in exc.meshes])  # (S, N)
+    devf = np.array([e.deviation_force for e in exc.meshes])  # (S, N)
+    # eq. 22 right-hand side (the inertial Ĥ_s of eccentricities is added per speed)
+    VPhi = ms.mesh_vectors @ Phi  # (S, m)
+    GX = np.einsum("snm,m->sn", ms.mesh_matrices, ms.static)  # (S, n)
+    force = VPhi.T @ devf - np.einsum("ni,sn,sj->ij", Phi, GX, dk)
+    N = dk.shape[1]
+    mesh_freq = np.array([me.order for me in system.meshes]) / (2 * np.pi)  # Hz per rad/s
+    period_revs = float(exc.base_period)
+    ecc = _eccentric_force(system, exc, Phi)
+    contact_model = None
+    if contact:
+        contact_model = ContactModel(
+            cell_vectors=[np.einsum("jck,kn->jcn", e.cell_vectors, Phi[me.dofs]) for me, e in
+                          zip(system.meshes, exc.meshes)],
+            cell_stiffness=[e.cell_stiffness for e in exc.meshes],
+            cell_offset=[np.einsum("jck,k->jc", e.cell_vectors, ms.static[me.dofs]) - e.cell_gap
+                         for me, e in zip(system.meshes, exc.meshes)],
+            structural_stiffness=Phi.T @ system.structural_stiffness @ Phi,
+            structural_force=np.repeat((Phi.T @ (ms.mesh_vectors.T @ (ms.mean_stiffness * (ms.mesh_vectors
+                                         @ ms.static))))[:, None], N, axis=1),
+        )
+    prob = ParametricProblem(
+        mass=mass, damping=damp, stiffness=stiff, mesh_matrices=G_phi, stiffness_variation=dk,
+        force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=VPhi,
+        contact=contact_model,
+    )
+    b = ProblemBuilder(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs)
+    system._cache[key] = b
+    return b
+
+
+def _eccentric_force(system: System, exc, Phi: np.ndarray) -> np.ndarray | None:
+    """Ĥ_s of eq. 13 per (rad/s)² of driver speed: m e Ω² rotating with the member."""
+    from ..elements.gear import eccentricity_inertial_force
+
+    spec = system.model.spec
+    gears = {g.name: g for g in spec.gears}
+    total = None
+    for me in system.meshes:
+        for dev in me.deviations:
+            if getattr(dev, "name", "") != "eccentricity":
+                continue
+            members = [me.pinion, me.gear] if dev.params.get("member", "both") == "both" else [
+                me.pinion if dev.params.get("member") == "pinion" else me.gear]
+            for gname in members:
+                g = gears[gname]
+                ratio = float(system.kin.speed_ratio[g.shaft])
+                mass, ip, _ = system.gear_inertia[gname]
+                theta = ratio * exc.angle
+                h = eccentricity_inertial_force(mass, ip, dev.params["magnitude"], dev.params["angle"],
+                                                ratio, 0.0, theta)  # (6, N) at unit driver speed
+                f = np.zeros((system.n, exc.angle.size))
+                f[system.dofs.node_dofs(g.shaft, g.node)] = h
+                part = Phi.T @ f
+                total = part if total is None else total + part
+    return total

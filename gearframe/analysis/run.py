@@ -1,0 +1,150 @@
+"""Periodic response at one or many speeds: ``gf.run`` and the run dataset (§4–5)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..errors import InputError
+from ..model import load
+from ..units import to_si_array, unit_attrs
+from .problem import builder
+
+#: options that are not solver options
+_BUILD_OPTS = ("modes", "reduced", "damping", "selection")
+
+
+def speeds_array(speed: Any, model=None) -> np.ndarray:
+    """Driver speeds [rad/s] from a pint quantity, a number/array (rad/s) or None (model default)."""
+    if speed is None:
+        if model is None:
+            raise InputError("no speed given", "speed")
+        sp = model.spec.operation.speed
+        return np.linspace(sp.start, sp.stop, sp.num)
+    out = to_si_array(speed, "rad/s", "speed").astype(float)
+    if out.size == 0 or np.any(~np.isfinite(out)) or np.any(out <= 0):
+        raise InputError("speeds must be finite and > 0 rad/s", "speed")
+    return out
+
+
+def run(model, speed=None, solver: str | None = None, *, progress: bool = False, **opts: Any) -> xr.Dataset:
+    """Periodic steady-state response at each speed (the contract's run dataset).
+
+    ``speed``: driver rigid-body speed(s) — a pint quantity, or plain number(s) in rad/s;
+    None takes the model's ``operation.speed``. ``solver``: a registered solver
+    name (default: the model's ``[solver] name``). Options ``modes``, ``reduced``
+    (False: every elastic mode, eq. 14), ``damping`` (modal factor(s)) and
+    ``selection`` shape the problem; all other options go to the solver.
+    """
+    from .. import solvers as _solvers
+
+    model = load(model)
+    spec = model.spec
+    speeds = speeds_array(speed, model)
+    name = solver or spec.solver.name
+    solver_opts = {**spec.solver.options(), **{k: v for k, v in opts.items() if k not in _BUILD_OPTS}}
+    build = {k: opts[k] for k in _BUILD_OPTS if k in opts and opts[k] is not None}
+    slv = _solvers.get(name)
+    contact = name == "newmark" and solver_opts.get("contact", True)
+    b = builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
+                damping=build.get("damping"), selection=build.get("selection", "strain_energy"),
+                contact=bool(contact))
+    problems = [b.at_speed(float(s)) for s in speeds]
+    sols = _solve_all(slv, problems, solver_opts, progress)
+    return results_dataset(b, speeds, sols, name, solver_opts)
+
+
+def _solve_all(slv, problems, options, progress):
+    if hasattr(slv, "solve_batch") and len(problems) > 1:
+        try:
+            return slv.solve_batch(problems, **options)
+        except TypeError:
+            pass
+    it = problems
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(problems, desc=f"{slv.name}", unit="speed")
+    return [slv.solve(p, **options) for p in it]
+
+
+def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options: dict) -> xr.Dataset:
+    """Assemble the run dataset (contract names) from solutions at ``speeds``."""
+    from .. import __version__
+
+    system = b.system
+    exc = system._cache[("excitations", None)]
+    ms = system._cache[("mean", None)]
+    N = exc.angle.size
+    delta = np.stack([s.response for s in sols])  # (P, m, N)
+    dte = b.dte_offset[None, :, None] + np.einsum("sm,pmn->psn", b.problem.dte_vectors, delta)
+    spec_full = np.fft.rfft(dte, axis=-1) / N
+    spec_full[..., 1:] *= 2.0
+    orders_all = np.arange(spec_full.shape[-1]) / b.period_revs
+    max_order = 10 * max(me.order for me in system.meshes)  # n_f = 10 (§4.3)
+    keep = orders_all <= max_order + 1e-9
+    orders = orders_all[keep]
+    spectrum = spec_full[..., keep]
+    sf = np.sqrt(np.sum(np.abs(spec_full[..., 1:]) ** 2, axis=-1))  # eq. 33, mean excluded
+    ks = np.array([e.mesh_stiffness for e in exc.meshes])
+    df = np.array([e.deviation_force for e in exc.meshes])
+    force = ks[None] * dte - df[None]
+    static_force = ms.static_mesh_force
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dyn_factor = np.max(force, axis=-1) / static_force[None, :]
+    te_qs = np.array([e.te_under_load for e in exc.meshes])
+    dmin = np.array([e.min_deflection for e in exc.meshes])
+    dmax = np.array([e.max_deflection for e in exc.meshes])
+    # tooth separation (§5.1): cell deflections follow the dynamic increment of the DTE
+    incr = dte - te_qs[None]
+    has = np.array([e.contact_cells > 0 for e in exc.meshes])[None]
+    partial = np.any(has & (dmin[None] + incr <= 0), axis=-1)
+    total = np.any(has & (dmax[None] + incr <= 0), axis=-1)
+    for p, s in enumerate(sols):
+        info = s.info or {}
+        if "contact_loss" in info:
+            partial[p] = np.asarray(info["contact_loss"], dtype=bool)
+            total[p] = np.asarray(info.get("total_contact_loss", total[p]), dtype=bool)
+    ratio_freq = orders[None, :] * speeds[:, None] / (2 * np.pi)
+    mesh_names = [me.name for me in system.meshes]
+    ds = xr.Dataset(
+        data_vars={
+            "dte": (("speed", "mesh", "angle"), dte, unit_attrs("m", "dynamic transmission error")),
+            "dte_spectrum": (("speed", "mesh", "order"), spectrum,
+                             unit_attrs("m", "complex amplitude of the DTE, single-sided")),
+            "sf_te": (("speed", "mesh"), sf, unit_attrs("m", "shape factor of the DTE, eq. 33, mean excluded")),
+            "mesh_force": (("speed", "mesh", "angle"), force, unit_attrs("N", "dynamic mesh force")),
+            "dynamic_factor": (("speed", "mesh"), dyn_factor,
+                               unit_attrs(None, "max dynamic / static mesh force")),
+            "converged": (("speed",), np.array([bool(s.converged) for s in sols])),
+            "iterations": (("speed",), np.array([int(s.iterations) for s in sols])),
+            "stable": (("speed",), np.array([True if s.stable is None else bool(s.stable) for s in sols]),
+                       {"long_name": "Floquet stability of the periodic solution",
+                        "note": "True where the solver cannot tell"}),
+            "stability_known": (("speed",), np.array([s.stable is not None for s in sols])),
+            "contact_loss": (("speed", "mesh"), partial, {"long_name": "partial or total loss of contact"}),
+            "total_contact_loss": (("speed", "mesh"), total, {"long_name": "all cells out of contact"}),
+            "te_under_load": (("mesh", "angle"), te_qs, unit_attrs("m", "quasi-static TE under load")),
+            "static_mesh_force": (("mesh",), static_force, unit_attrs("N")),
+        },
+        coords={
+            "speed": ("speed", speeds, unit_attrs("rad/s", "driver rigid-body speed")),
+            "mesh": ("mesh", mesh_names),
+            "angle": ("angle", exc.angle, unit_attrs("rad", "driver rotation angle")),
+            "order": ("order", orders, unit_attrs(None, "order of the driver rotation")),
+            "frequency": (("speed", "order"), ratio_freq, unit_attrs("Hz")),
+            "mesh_order": ("mesh", np.array([me.order for me in system.meshes]), unit_attrs(None)),
+        },
+        attrs={
+            "gearframe_version": __version__,
+            "model_name": system.model.name,
+            "model_hash": system.model.content_hash,
+            "solver": solver_name,
+            "solver_options": repr(dict(sorted(options.items()))),
+            "modes": int(b.basis.shape[1]),
+            "base_period_revolutions": float(b.period_revs),
+        },
+    )
+    return ds

@@ -1,0 +1,129 @@
+"""The public analyses as labelled xarray datasets (names are the contract)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .analysis.excitation import compute_excitations
+from .analysis.run import run
+from .model import Model, load
+from .system.assemble import assemble
+from .system.mean import mean_system
+from .system.modal import modes
+from .units import unit_attrs
+
+__all__ = ["mesh_report", "modal", "quasi_static", "run", "provenance"]
+
+
+def provenance(model: Model) -> dict[str, Any]:
+    from . import __version__
+
+    return {"gearframe_version": __version__, "model_name": model.name, "model_hash": model.content_hash}
+
+
+def mesh_report(model) -> xr.Dataset:
+    """Per-mesh geometry and stiffness figures (dim ``mesh``)."""
+    model = load(model)
+    system = assemble(model)
+    ms = mean_system(system)
+    rows: dict[str, list] = {k: [] for k in (
+        "transverse_contact_ratio", "overlap_ratio", "center_distance", "base_radius_pinion",
+        "base_radius_gear", "working_pressure_angle", "base_helix_angle", "transverse_base_pitch",
+        "face_width", "iso_single_stiffness", "iso_mesh_stiffness", "mean_mesh_stiffness",
+        "mesh_frequency_per_speed", "contact_index", "static_mesh_force")}
+    from .stiffness.iso6336 import mesh_stiffness_per_width, single_stiffness
+
+    for s, me in enumerate(system.meshes):
+        p = me.pair
+        rows["transverse_contact_ratio"].append(p.transverse_contact_ratio)
+        rows["overlap_ratio"].append(p.overlap_ratio)
+        rows["center_distance"].append(p.center_distance)
+        rows["base_radius_pinion"].append(p.base_radius_pinion)
+        rows["base_radius_gear"].append(p.base_radius_gear)
+        rows["working_pressure_angle"].append(p.working_pressure_angle)
+        rows["base_helix_angle"].append(p.base_helix_angle)
+        rows["transverse_base_pitch"].append(p.transverse_base_pitch)
+        rows["face_width"].append(p.face_width)
+        if p.has_flanks:
+            rows["iso_single_stiffness"].append(single_stiffness(p))
+            rows["iso_mesh_stiffness"].append(mesh_stiffness_per_width(p))
+        else:
+            rows["iso_single_stiffness"].append(np.nan)
+            rows["iso_mesh_stiffness"].append(np.nan)
+        rows["mean_mesh_stiffness"].append(ms.mean_stiffness[s])
+        rows["mesh_frequency_per_speed"].append(me.order / (2 * np.pi))
+        rows["contact_index"].append(ms.excitations.meshes[s].contact_index)
+        rows["static_mesh_force"].append(ms.static_mesh_force[s])
+    units = {"center_distance": "m", "base_radius_pinion": "m", "base_radius_gear": "m",
+             "working_pressure_angle": "rad", "base_helix_angle": "rad", "transverse_base_pitch": "m",
+             "face_width": "m", "iso_single_stiffness": "N/m/m", "iso_mesh_stiffness": "N/m/m",
+             "mean_mesh_stiffness": "N/m", "mesh_frequency_per_speed": "Hz/(rad/s)",
+             "static_mesh_force": "N"}
+    ds = xr.Dataset(
+        {k: (("mesh",), np.asarray(v, dtype=float), unit_attrs(units.get(k))) for k, v in rows.items()},
+        coords={"mesh": [me.name for me in system.meshes],
+                "pinion": ("mesh", [me.pinion for me in system.meshes]),
+                "gear": ("mesh", [me.gear for me in system.meshes])},
+        attrs=provenance(model),
+    )
+    return ds
+
+
+def modal(model, n_modes: int | None = None) -> xr.Dataset:
+    """Modes of the time-averaged system: natural_frequency, strain_energy_fraction, shape, rigid_body."""
+    model = load(model)
+    system = assemble(model)
+    md = modes(system)
+    m = md.frequency.size if n_modes is None else min(int(n_modes), md.frequency.size)
+    if m < 1:
+        from .errors import InputError
+
+        raise InputError("n_modes must be >= 1", "n_modes")
+    ds = xr.Dataset(
+        {
+            "natural_frequency": (("mode",), md.frequency[:m], unit_attrs("Hz")),
+            "strain_energy_fraction": (("mode", "mesh"), md.strain_energy_fraction[:m],
+                                       unit_attrs(None, "share of modal strain energy in each mesh")),
+            "shape": (("mode", "dof"), md.shapes[:, :m].T, unit_attrs(None, "mass-normalised mode shape")),
+            "rigid_body": (("mode",), md.rigid_body[:m]),
+        },
+        coords={"mode": np.arange(m), "mesh": [me.name for me in system.meshes], **system.dofs.coords()},
+        attrs=provenance(model),
+    )
+    return ds
+
+
+def quasi_static(model, samples: int | None = None) -> xr.Dataset:
+    """Excitations and TE under load over the base period (dims ``mesh``, ``angle``)."""
+    model = load(model)
+    system = assemble(model)
+    exc = compute_excitations(system, samples)
+    ms = mean_system(system, samples)
+
+    def stack(attr):
+        return np.array([getattr(e, attr) for e in exc.meshes])
+
+    ds = xr.Dataset(
+        {
+            "mesh_stiffness": (("mesh", "angle"), stack("mesh_stiffness"), unit_attrs("N/m", "eq. 19")),
+            "deviation_force": (("mesh", "angle"), stack("deviation_force"), unit_attrs("N", "eq. 20")),
+            "te_under_load": (("mesh", "angle"), stack("te_under_load"), unit_attrs("m")),
+            "te_no_load": (("mesh", "angle"), stack("te_no_load"), unit_attrs("m", "e_s(M*)")),
+            "contact_cells": (("mesh", "angle"), stack("contact_cells"), unit_attrs(None, "Ncs, eq. 18")),
+            "nominal_mesh_stiffness": (("mesh", "angle"), stack("nominal_stiffness"), unit_attrs("N/m")),
+            "pinion_angle": (("mesh", "angle"), stack("pinion_angle"), unit_attrs("rad")),
+            "contact_index": (("mesh",), np.array([e.contact_index for e in exc.meshes]), unit_attrs(None)),
+            "mean_mesh_stiffness": (("mesh",), ms.mean_stiffness, unit_attrs("N/m")),
+            "average_structure_vector": (("mesh", "pair_dof"), stack("average_vector"), unit_attrs(None, "V_ms")),
+        },
+        coords={
+            "mesh": [me.name for me in system.meshes],
+            "angle": ("angle", exc.angle, unit_attrs("rad", "driver rotation angle")),
+            "pair_dof": [f"{who}_{c}" for who in ("pinion", "gear") for c in ("x", "y", "z", "rx", "ry", "rz")],
+        },
+        attrs={**provenance(model), "base_period_revolutions": float(exc.base_period)},
+    )
+    return ds

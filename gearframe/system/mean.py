@@ -1,0 +1,46 @@
+"""The linear time-averaged system: [K] = [Kc] + Σ k_ms V̂_ms V̂_msᵀ (eq. 16–17) and X̄o."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .static import static_solution
+
+
+@dataclass
+class MeanSystem:
+    stiffness: np.ndarray  # [K] (n, n)
+    mesh_matrices: np.ndarray  # (S, n, n) [G_s] = V̂_ms V̂_msᵀ
+    mesh_vectors: np.ndarray  # (S, n) V̂_ms
+    mean_stiffness: np.ndarray  # (S,) k_ms
+    static: np.ndarray  # X̄o (n,)
+    excitations: object
+
+    @property
+    def static_mesh_force(self) -> np.ndarray:
+        """Static mesh force of each mesh [N]: k_ms V̂_ms·X̄o."""
+        return self.mean_stiffness * (self.mesh_vectors @ self.static)
+
+
+def mean_system(system, samples: int | None = None) -> MeanSystem:
+    key = ("mean", samples)
+    if key in system._cache:
+        return system._cache[key]
+    from ..analysis.excitation import compute_excitations
+
+    exc = compute_excitations(system, samples)
+    n = system.n
+    S = len(system.meshes)
+    V = np.zeros((S, n))
+    km = np.zeros(S)
+    for s, (me, ex) in enumerate(zip(system.meshes, exc.meshes)):
+        V[s, me.dofs] = ex.average_vector
+        km[s] = ex.mean_stiffness
+    G = np.einsum("si,sj->sij", V, V)
+    K = system.structural_stiffness + np.einsum("s,sij->ij", km, G)
+    X0 = static_solution(system, K)
+    ms = MeanSystem(K, G, V, km, X0, exc)
+    system._cache[key] = ms
+    return ms
