@@ -91,7 +91,7 @@ def sample_count(system, period: Fraction) -> int:
 
 
 def _mesh_cells(me, pinion_angle):
-    cells = cell_grid(me.pair, pinion_angle, cells=me.cells)
+    cells = cell_grid(me.pair, pinion_angle, cells=me.cells, rotation_sign=me.rotation_sign)
     V = structure_vectors(me.pair, me.frame, cells)
     kpl = me.stiffness.stiffness_per_length(me.pair, cells)
     k = np.where(cells.active, kpl * cells.length, 0.0)

@@ -24,7 +24,7 @@ from ..elements.gear_body import gear_body_inertia
 from ..elements.shaft import timoshenko_beam_matrices
 from ..errors import InputError
 from ..geometry.involute import GearGeometry, circle_pair, pair_geometry
-from ..mesh.structure import MeshFrame
+from ..mesh.structure import MeshFrame, mesh_frame
 from ..model.load import Model
 from ..model.schema import ModelSpec
 from .. import plugins
@@ -265,11 +265,7 @@ def assemble(model: Model | Any) -> System:
     for i, m in enumerate(spec.meshes):
         gp, gg = gears[m.pinion], gears[m.gear]
         eps = kin.rotation_sign[m.name]
-        hand = 0 if pairs[m.name].base_helix_angle == 0 else (1 if gp.hand == "right" else -1)
-        frame = MeshFrame(
-            pinion_center=center[gp.shaft], gear_center=center[gg.shaft],
-            center_line_angle=m.center_line_angle, rotation_sign=eps, helix_sign=hand,
-        )
+        frame = mesh_frame(pairs[m.name], tuple(center[gp.shaft]), m.center_line_angle, eps)
         dofs = np.concatenate([dm.node_dofs(gp.shaft, gp.node), dm.node_dofs(gg.shaft, gg.node)])
         stiff = plugins.get("stiffness", m.stiffness.model)(**m.stiffness.params)
         devs = [plugins.get("deviations", d.model)(**d.params) for d in m.deviations]
