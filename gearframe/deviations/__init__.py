@@ -1,1 +1,1 @@
-"""deviations."""
+"""Normal deviation models e(M_i) (``gearframe.deviations`` entry points)."""

@@ -15,9 +15,15 @@ import numpy as np
 
 from ..plugins.base import Param
 
-MEMBER = Param(kind="str", default="both", choices=("pinion", "gear", "both"),
-               doc="which member carries the deviation ('both': each member carries it)")
-MEMBER_ONE = Param(kind="str", default="pinion", choices=("pinion", "gear"), doc="which member carries the deviation")
+MEMBER = Param(
+    kind="str",
+    default="both",
+    choices=("pinion", "gear", "both"),
+    doc="which member carries the deviation ('both': each member carries it)",
+)
+MEMBER_ONE = Param(
+    kind="str", default="pinion", choices=("pinion", "gear"), doc="which member carries the deviation"
+)
 
 
 def members(value: str | None) -> tuple[str, ...]:

@@ -28,8 +28,12 @@ class LeadCrowning(DeviationModel):
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER,
         "depth": Param(unit="m", required=True, doc="crowning depth C_β at the face ends", minimum=0.0),
-        "end_relief": Param(unit="m", default=0.0, doc="extra linear end relief depth at each face end", minimum=0.0),
-        "end_extent": Param(default=0.1, doc="length of each end relief as a fraction of b", minimum=0.0, maximum=0.5),
+        "end_relief": Param(
+            unit="m", default=0.0, doc="extra linear end relief depth at each face end", minimum=0.0
+        ),
+        "end_extent": Param(
+            default=0.1, doc="length of each end relief as a fraction of b", minimum=0.0, maximum=0.5
+        ),
     }
 
     def normal_deviation(self, cells, mesh) -> np.ndarray:

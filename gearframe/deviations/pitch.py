@@ -46,9 +46,15 @@ class PitchError(DeviationModel):
     description: ClassVar[str] = "per-tooth pitch errors (single or cumulative) of one member"
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER_ONE,
-        "values": Param(unit="m", kind="quantity_list", required=True, doc="one value per tooth of the member"),
-        "kind": Param(kind="str", default="cumulative", choices=("single", "cumulative"),
-                      doc="single pitch deviations (cumulated) or cumulative pitch deviations"),
+        "values": Param(
+            unit="m", kind="quantity_list", required=True, doc="one value per tooth of the member"
+        ),
+        "kind": Param(
+            kind="str",
+            default="cumulative",
+            choices=("single", "cumulative"),
+            doc="single pitch deviations (cumulated) or cumulative pitch deviations",
+        ),
     }
 
     def _member(self) -> str:

@@ -30,8 +30,12 @@ class TipRelief(DeviationModel):
     reserved: ClassVar[tuple[str, ...]] = ("model",)
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER,
-        "depth": Param(unit="m", required=True, doc="relief depth at the tip of the active profile", minimum=0.0),
-        "extent": Param(default=0.2, doc="relieved fraction of the active profile (0–1)", minimum=0.0, maximum=1.0),
+        "depth": Param(
+            unit="m", required=True, doc="relief depth at the tip of the active profile", minimum=0.0
+        ),
+        "extent": Param(
+            default=0.2, doc="relieved fraction of the active profile (0–1)", minimum=0.0, maximum=1.0
+        ),
         "shape": Param(kind="str", default="linear", choices=("linear", "parabolic"), doc="relief shape"),
     }
 

@@ -4,8 +4,8 @@ from .involute import (
     GearGeometry,
     PairGeometry,
     circle_pair,
-    involute,
     inverse_involute,
+    involute,
     pair_geometry,
 )
 

@@ -151,7 +151,9 @@ class GearGeometry:
             self.dedendum_coefficient
             - self.tool_tip_radius_coefficient * (1.0 - math.sin(self.normal_pressure_angle))
         )
-        rho = self.reference_radius * math.sin(a_t) - (h_ffp - self.profile_shift * self.normal_module) / math.sin(a_t)
+        rho = self.reference_radius * math.sin(a_t) - (
+            h_ffp - self.profile_shift * self.normal_module
+        ) / math.sin(a_t)
         return max(rho, 0.0)
 
     @property
@@ -177,13 +179,17 @@ class GearGeometry:
     @property
     def reference_transverse_thickness(self) -> float:
         """Transverse tooth thickness on the reference circle s_t = m_t (π/2 + 2 x tan α_n) [m]."""
-        return self.transverse_module * (0.5 * math.pi + 2.0 * self.profile_shift * math.tan(self.normal_pressure_angle))
+        return self.transverse_module * (
+            0.5 * math.pi + 2.0 * self.profile_shift * math.tan(self.normal_pressure_angle)
+        )
 
     def half_thickness_angle(self, radius: float) -> float:
         """Half angular tooth thickness ψ(r) [rad] of the involute at ``radius`` (r ≥ r_b)."""
         a_t = self.transverse_pressure_angle
         a_r = math.acos(min(1.0, self.base_radius / radius))
-        return self.reference_transverse_thickness / (2 * self.reference_radius) + involute(a_t) - involute(a_r)
+        return (
+            self.reference_transverse_thickness / (2 * self.reference_radius) + involute(a_t) - involute(a_r)
+        )
 
     @property
     def virtual_teeth(self) -> float:

@@ -59,7 +59,9 @@ class MeshFrame:
     def normal(self, pair: PairGeometry) -> np.ndarray:
         """Contact normal n (3,) in the base plane."""
         bb = pair.base_helix_angle
-        return math.cos(bb) * self.line_of_action(pair) + self.helix_sign * math.sin(bb) * np.array([0, 0, 1.0])
+        return math.cos(bb) * self.line_of_action(pair) + self.helix_sign * math.sin(bb) * np.array(
+            [0, 0, 1.0]
+        )
 
     def t1(self, pair: PairGeometry) -> np.ndarray:
         """Tangent point T1 on the pinion base circle, global (3,)."""

@@ -1,1 +1,1 @@
-"""stiffness."""
+"""Stiffness models of the thin-slice cells (``gearframe.stiffness`` entry points)."""

@@ -34,12 +34,17 @@ class ConstantStiffness(StiffnessModel):
     """Mean mesh stiffness ``value`` [N/m], optional rectangular ripple."""
 
     name: ClassVar[str] = "constant"
-    description: ClassVar[str] = "constant mesh stiffness (optional rectangular ripple), uniform per contact length"
+    description: ClassVar[str] = (
+        "constant mesh stiffness (optional rectangular ripple), uniform per contact length"
+    )
     needs_flank_geometry: ClassVar[bool] = False
     parameters: ClassVar[dict[str, Param]] = {
         "value": Param(unit="N/m", required=True, doc="mean mesh stiffness Σk_si", minimum=0.0),
         "variation": Param(
-            default=0.0, doc="relative peak-to-peak of the rectangular ripple (0: constant)", minimum=0.0, maximum=2.0
+            default=0.0,
+            doc="relative peak-to-peak of the rectangular ripple (0: constant)",
+            minimum=0.0,
+            maximum=2.0,
         ),
     }
 
@@ -51,8 +56,10 @@ class ConstantStiffness(StiffnessModel):
         if v == 0.0:
             return np.full(theta.shape, value)
         if not pair.has_flanks:
-            raise InputError("a stiffness 'variation' needs flank geometry (ε_α); circle-only gears allow only 0",
-                             "stiffness.variation")
+            raise InputError(
+                "a stiffness 'variation' needs flank geometry (ε_α); circle-only gears allow only 0",
+                "stiffness.variation",
+            )
         eps = pair.transverse_contact_ratio
         duty = eps - math.floor(eps)
         high = pairs_in_contact_mid_face(pair, theta) >= math.ceil(eps)

@@ -68,7 +68,10 @@ def basic_rack_factor(pair: PairGeometry) -> float:
     """C_B = mean over members of [1 + 0.5(1.2 − h_fP/m_n)] [1 − 0.02(20° − α_Pn)]."""
     _require_flanks(pair)
     an = math.degrees(pair.pinion.normal_pressure_angle)
-    vals = [(1 + 0.5 * (1.2 - g.dedendum_coefficient)) * (1 - 0.02 * (20.0 - an)) for g in (pair.pinion, pair.gear)]
+    vals = [
+        (1 + 0.5 * (1.2 - g.dedendum_coefficient)) * (1 - 0.02 * (20.0 - an))
+        for g in (pair.pinion, pair.gear)
+    ]
     return 0.5 * (vals[0] + vals[1])
 
 
@@ -105,8 +108,12 @@ class ISO6336(StiffnessModel):
     parameters: ClassVar[dict[str, Param]] = {
         "c_m": Param(default=0.8, doc="correction factor C_M (theory vs measurement)", minimum=0.0),
         "web_ratio": Param(default=1.0, doc="b_s/b of a webbed blank (1 = solid)", minimum=0.0),
-        "rim_ratio": Param(default=None, doc="rim thickness over normal module s_R/m_n (webbed blanks)", minimum=0.0),
-        "c_b": Param(default=None, doc="basic rack factor C_B override (default: from the dedendum coefficients)"),
+        "rim_ratio": Param(
+            default=None, doc="rim thickness over normal module s_R/m_n (webbed blanks)", minimum=0.0
+        ),
+        "c_b": Param(
+            default=None, doc="basic rack factor C_B override (default: from the dedendum coefficients)"
+        ),
     }
 
     def _p(self, key: str, default: float | None) -> float | None:
@@ -127,7 +134,11 @@ class ISO6336(StiffnessModel):
 
     def per_length(self, pair: PairGeometry) -> float:
         """k′ = c_γα cos β_b / ε_α [N/m per m of contact line]."""
-        return self.mesh_stiffness_per_width(pair) * math.cos(pair.base_helix_angle) / pair.transverse_contact_ratio
+        return (
+            self.mesh_stiffness_per_width(pair)
+            * math.cos(pair.base_helix_angle)
+            / pair.transverse_contact_ratio
+        )
 
     def stiffness_per_length(self, mesh: PairGeometry, cells) -> np.ndarray:
         return np.where(cells.active, self.per_length(mesh), 0.0)

@@ -60,7 +60,14 @@ def _virtual(g: GearGeometry) -> dict[str, float]:
     s_half = (0.5 * math.pi + 2 * g.profile_shift * math.tan(an)) * m / (2 * r)  # half angle at r
     h_ffp = m * (g.dedendum_coefficient - g.tool_tip_radius_coefficient * (1 - math.sin(an)))
     rho_f = max(r * math.sin(an) - (h_ffp - g.profile_shift * m) / math.sin(an), 0.0)
-    return {"r": r, "rb": rb, "ra": ra, "rf": rf, "psi_ref": s_half + involute(an), "rs": math.hypot(rb, rho_f)}
+    return {
+        "r": r,
+        "rb": rb,
+        "ra": ra,
+        "rf": rf,
+        "psi_ref": s_half + involute(an),
+        "rs": math.hypot(rb, rho_f),
+    }
 
 
 def _half_chord(v: dict[str, float], radius: np.ndarray) -> np.ndarray:
@@ -125,14 +132,21 @@ class WeberBanaschek(StiffnessModel):
     """Weber–Banaschek tooth compliances + Hertz, members in series, varying along the path."""
 
     name: ClassVar[str] = "weber_banaschek"
-    description: ClassVar[str] = "Weber–Banaschek bending/shear/foundation + Hertz stiffness along the profile"
+    description: ClassVar[str] = (
+        "Weber–Banaschek bending/shear/foundation + Hertz stiffness along the profile"
+    )
     parameters: ClassVar[dict[str, Param]] = {
         "young_modulus": Param(unit="Pa", default=2.1e11, doc="Young's modulus of both members", minimum=1.0),
         "poisson_ratio": Param(default=0.3, doc="Poisson's ratio", minimum=0.0, maximum=0.49),
         "load_per_length": Param(
-            unit="N/m", default=3e5, doc="load per unit contact length linearising the Hertzian term", minimum=1.0
+            unit="N/m",
+            default=3e5,
+            doc="load per unit contact length linearising the Hertzian term",
+            minimum=1.0,
         ),
-        "samples": Param(kind="int", default=257, doc="samples along the path (interpolated at the cells)", minimum=9),
+        "samples": Param(
+            kind="int", default=257, doc="samples along the path (interpolated at the cells)", minimum=9
+        ),
     }
 
     def __init__(self, **params) -> None:
@@ -144,7 +158,8 @@ class WeberBanaschek(StiffnessModel):
         if self._cache[0] is not pair:
             if not pair.has_flanks or pair.pinion is None:
                 raise InputError(
-                    "weber_banaschek needs flank geometry; circle-only gears need the 'constant' model", "stiffness"
+                    "weber_banaschek needs flank geometry; circle-only gears need the 'constant' model",
+                    "stiffness",
                 )
             n = int(self.params.get("samples") or 257)
             xs = np.linspace(pair.xi_start, pair.xi_end, n)
