@@ -41,13 +41,19 @@ def weights(kmax: int) -> np.ndarray:
 def energy_filter(X: np.ndarray, threshold: float) -> np.ndarray:
     """Keep-mask of the components whose share of the energy is ≥ ``threshold`` (§4.3, criterion i).
 
-    E(ω_k) = w_k |X_k|² / Σ w |X|² per signal (leading axes); threshold 0 keeps all.
+    E(ω_k) = 2|X_k|² / Σ_{k'≥1} 2|X_k'|² per signal (leading axes), k ≥ 1;
+    threshold 0 keeps all. The mean (k = 0) is always kept and left out of the
+    reference energy: a large static part must not filter out the dynamic
+    content (a refinement of the paper's criterion, which counts all of it).
     """
     if threshold <= 0:
         return np.ones(X.shape, dtype=bool)
-    e = weights(X.shape[-1] - 1) * np.abs(X) ** 2
+    e = np.abs(X) ** 2
+    e[..., 0] = 0.0
     tot = e.sum(axis=-1, keepdims=True)
-    return (e >= threshold * tot) & (tot > 0)
+    keep = (e >= threshold * tot) & (tot > 0)
+    keep[..., 0] = True
+    return keep
 
 
 class ConvolutionProduct:

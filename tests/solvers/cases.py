@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
-
 from gearframe.solvers import ContactModel, ParametricProblem
 
 
@@ -41,18 +39,18 @@ def mathieu(ratio: float, eps: float, zeta: float, N: int = 64, force_h: tuple[i
                              mesh_frequencies=[1 / T])
 
 
-def gear_oscillator(load: float, zeta: float = 0.02, e0: float = 1e-6, N: int = 64) -> ParametricProblem:
+def gear_oscillator(load: float, zeta: float = 0.02, ratio: float = 1.0, e0: float = 1e-6, N: int = 64) -> ParametricProblem:
     """1-dof mesh oscillator (δ = mesh deflection about X̄o [m]) with two contact cells.
 
-    m = 1 kg; cell 0: k0 = 6e7 N/m always in mesh; cell 1: k1 (1 + cos Ωt)/2,
-    k1 = 8e7 N/m; mean k̄ = 1e8 N/m, so ω0 = 1e4 rad/s; mesh frequency = ω0/2π
-    (resonance). A no-load transmission error e(t) = e0 sin Ωt [m] on both
+    m = 1 kg; cell 0: k0 = 9e7 N/m always in mesh; cell 1: k1 (1 + cos Ωt)/2,
+    k1 = 2e7 N/m (out of mesh, k = 0, once per period); mean k̄ = 1e8 N/m, so
+    ω0 = 1e4 rad/s; mesh frequency Ω/2π = ratio × ω0/2π. A no-load transmission error e(t) = e0 sin Ωt [m] on both
     cells; static deflection x̄o = load / k̄. Cell offsets o_i = x̄o − e(t).
     """
-    m, k0, k1 = 1.0, 6e7, 8e7
+    m, k0, k1 = 1.0, 9e7, 2e7
     kbar = k0 + k1 / 2
     w0 = np.sqrt(kbar / m)
-    T = 2 * np.pi / w0
+    T = 2 * np.pi / (ratio * w0)
     t = np.arange(N) * T / N
     Om = 2 * np.pi / T
     kc = np.stack([np.full(N, k0), k1 * (1 + np.cos(Om * t)) / 2], axis=1)  # (N, 2)
@@ -65,8 +63,3 @@ def gear_oscillator(load: float, zeta: float = 0.02, e0: float = 1e-6, N: int = 
     dk = Kl[:, 0, 0] - kbar
     return ParametricProblem([[m]], [[2 * zeta * np.sqrt(kbar * m)]], [[kbar]], [[[1.0]]], dk[None], fl, T,
                              mesh_frequencies=[1 / T], contact=cm)
-
-
-@pytest.fixture
-def ltp() -> ParametricProblem:
-    return ltp3()

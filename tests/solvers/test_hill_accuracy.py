@@ -1,0 +1,75 @@
+"""Test 1: ISM and Newmark against Hill's harmonic balance on a 3-dof LTP system (conftest.ltp3)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gearframe.solvers import get
+from gearframe.solvers.hill import hill_response
+
+from .cases import ltp3
+
+
+def rel(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(a - b).max() / np.abs(b).max())
+
+
+@pytest.fixture(scope="module")
+def reference() -> np.ndarray:
+    # 80 harmonics: the data's highest harmonic is 6, the response decays fast;
+    # 60 → 80 harmonics changes the answer by < 1e-13 (checked below)
+    return hill_response(ltp3(), 80)
+
+
+def test_hill_truncation_converged(reference: np.ndarray) -> None:
+    assert rel(hill_response(ltp3(), 60), reference) < 1e-12
+
+
+@pytest.mark.parametrize("product", ["convolution", "fft"])
+def test_ism_unfiltered_matches_hill(reference: np.ndarray, product: str) -> None:
+    # f_max = 10 × 3/T = 30 harmonics; no energy filter
+    sol = get("ism").solve(ltp3(), energy_threshold=0, tolerance=1e-10, product=product)
+    assert sol.converged and sol.stable
+    assert sol.info["harmonics"] == 30
+    assert rel(sol.response, reference) < 1e-6
+
+
+def test_ism_default_filter_is_approximate(reference: np.ndarray) -> None:
+    # 1 % energy filter (paper default) keeps the main components only: a few % error
+    sol = get("ism").solve(ltp3())
+    assert sol.converged
+    assert 1e-4 < rel(sol.response, reference) < 0.1
+
+
+def test_anderson_same_fixed_point(reference: np.ndarray) -> None:
+    sol = get("ism").solve(ltp3(), energy_threshold=0, tolerance=1e-10, acceleration="anderson")
+    assert sol.converged and rel(sol.response, reference) < 1e-6
+
+
+def test_newmark_second_order_vs_hill() -> None:
+    errs = []
+    for N in (64, 128, 256, 512):
+        p = ltp3(N)
+        sol = get("newmark").solve(p, steady_state="shooting")
+        errs.append(rel(sol.response, hill_response(p, 80)))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(np.abs(orders - 2) < 0.1), (errs, orders)
+    assert errs[-1] < 1e-3  # measured 8.3e-4 at N = 512 (errors 5.0e-2, 1.3e-2, 3.3e-3, 8.3e-4)
+
+
+def test_newmark_transient_reaches_periodic_orbit() -> None:
+    p = ltp3(512)
+    tr = get("newmark").solve(p)
+    sh = get("newmark").solve(p, steady_state="shooting")
+    assert tr.converged and tr.stable
+    assert rel(tr.response, sh.response) < 1e-5
+    assert rel(tr.response, hill_response(p, 80)) < 1e-3
+
+
+def test_newmark_substeps_refine() -> None:
+    p = ltp3(128)
+    ref = hill_response(p, 80)
+    e1 = rel(get("newmark").solve(p, steady_state="shooting").response, ref)
+    e2 = rel(get("newmark").solve(p, steady_state="shooting", substeps=2).response, ref)
+    assert 3.6 < e1 / e2 < 4.4
