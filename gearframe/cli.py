@@ -28,12 +28,19 @@ def parse_speeds(text: str) -> Any:
     from .units import parse_quantity
 
     path = "--speed"
+
+    def one(p: str) -> float:
+        try:  # a bare number means rad/s
+            return parse_quantity(float(p), "rad/s", path)
+        except ValueError:
+            return parse_quantity(p, "rad/s", path)
+
     try:
         if ":" in text:
             parts = text.split(":")
             if len(parts) != 3:
                 raise InputError("expected START:STOP:NUM, e.g. 10:1600:160", path)
-            start, stop = (parse_quantity(p, "rad/s", path) for p in parts[:2])
+            start, stop = (one(p) for p in parts[:2])
             try:
                 num = int(parts[2])
             except ValueError:
@@ -41,7 +48,7 @@ def parse_speeds(text: str) -> Any:
             if num < 1 or start <= 0 or stop < start:
                 raise InputError("need 0 < START <= STOP and NUM >= 1", path)
             return np.linspace(start, stop, num)
-        vals = np.array([parse_quantity(p, "rad/s", path) for p in text.split(",")])
+        vals = np.array([one(p) for p in text.split(",")])
         if np.any(vals <= 0):
             raise InputError("speeds must be > 0", path)
         return vals
@@ -84,7 +91,7 @@ def _cmd_plugins(a: argparse.Namespace) -> int:
 
 def _cmd_info(a: argparse.Namespace) -> int:
     from .model import load
-    from .system import assemble
+    from .system.assemble import assemble
 
     m = load(a.file)
     sysm = assemble(m)
