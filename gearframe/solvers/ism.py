@@ -98,6 +98,11 @@ class IterativeSpectralMethod(PeriodicSolver):
 
     # -- the iteration -----------------------------------------------------
     def _run(self, problems: list[ParametricProblem], **o: Any) -> list[Solution]:
+        # an undamped resonance (T_α = ∞) or a divergent iterate overflows: reported as divergent
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return self._iterate(problems, **o)
+
+    def _iterate(self, problems: list[ParametricProblem], **o: Any) -> list[Solution]:
         p0 = problems[0]
         N, S = p0.n_samples, p0.n_meshes
         mf: ModalForm = modal_form(p0)

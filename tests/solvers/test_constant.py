@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 
 from gearframe.solvers import ParametricProblem, get
 
@@ -14,9 +15,6 @@ def problem(N: int = 128) -> tuple[ParametricProblem, np.ndarray]:
     Om = 2 * np.pi / T
     M = np.array([[2.0, 0.3], [0.3, 1.0]])
     K = np.array([[3.0, -1.0], [-1.0, 2.0]]) * (1.7 * Om) ** 2
-    w2, phi = np.linalg.eigh(np.linalg.solve(np.linalg.cholesky(M), np.linalg.solve(np.linalg.cholesky(M), K).T))
-    import scipy.linalg as sla
-
     w2, phi = sla.eigh(K, M)
     C = M @ phi @ np.diag(2 * 0.05 * np.sqrt(w2)) @ phi.T @ M
     amp = {1: np.array([1.0, 0.5j]), 2: np.array([0.2, -0.3]), 3: np.array([0.1j, 0.05])}
