@@ -188,6 +188,22 @@ def assemble(model: Model | Any) -> System:
     coupling_dofs = []
     for k, c in enumerate(spec.couplings):
         coupling_dofs.append(dm.add(f"{c.shaft}.coupling{k}", 0, "rz"))
+    # third-party element plugins: integer offsets address shaft nodes, any other
+    # label (e.g. a coupling's "extra") is an internal dof of the element
+    extra_elems = []
+    for i, e in enumerate(spec.elements):
+        inst = plugins.get("elements", e.type)(**e.params)
+        idx = []
+        for off, comp in inst.dofs():
+            if isinstance(off, (int, np.integer)):
+                try:
+                    idx.append(dm.index(e.shaft, e.node + int(off), comp))
+                except KeyError:
+                    raise InputError(f"element {e.type!r} needs node {e.node + int(off)} of shaft "
+                                     f"{e.shaft!r}, which does not exist", f"{model.source}: elements[{i}].node") from None
+            else:
+                idx.append(dm.add(f"{e.shaft}.{e.type}{i}.{off}", 0, comp))
+        extra_elems.append((inst, np.array(idx)))
     n = len(dm)
     M = np.zeros((n, n))
     K = np.zeros((n, n))
@@ -225,15 +241,8 @@ def assemble(model: Model | Any) -> System:
         M[np.ix_(idx, idx)] += Mc
         K[np.ix_(idx, idx)] += Kc_
         C[np.ix_(idx, idx)] += Cc
-    for i, e in enumerate(spec.elements):  # third-party element plugins
-        cls = plugins.get("elements", e.type)
-        inst = cls(**e.params)
+    for inst, idx in extra_elems:  # third-party element plugins
         Me, Ke, Ce = inst.matrices()
-        try:
-            idx = np.array([dm.index(e.shaft, e.node + int(off), comp) for off, comp in inst.dofs()])
-        except (KeyError, ValueError, TypeError):
-            raise InputError(f"element {e.type!r} refers to dofs beyond the shaft's last node",
-                             f"{model.source}: elements[{i}]") from None
         M[np.ix_(idx, idx)] += Me
         K[np.ix_(idx, idx)] += Ke
         C[np.ix_(idx, idx)] += Ce
@@ -273,7 +282,7 @@ def assemble(model: Model | Any) -> System:
             name=m.name, index=i, pinion=m.pinion, gear=m.gear, pair=pairs[m.name], frame=frame, dofs=dofs,
             cells=m.cells, stiffness=stiff, deviations=devs, rotation_sign=eps,
             order=float(kin.mesh_order[m.name]), pinion_speed_ratio=abs(float(kin.speed_ratio[gp.shaft])),
-            pinion_torque=kin.gear_torque.get(m.pinion, 0.0),
+            pinion_torque=kin.mesh_torque.get(m.name, 0.0),
         ))
     _set_phases(spec, mesh_elems, pairs, center, kin)
 

@@ -25,6 +25,8 @@ class Kinematics:
     gear_torque: dict[str, float]
     #: mesh order (mesh frequency per driver revolution) of each mesh
     mesh_order: dict[str, Fraction]
+    #: static torque the pinion of each mesh transmits through it [N·m]
+    mesh_torque: dict[str, float]
 
     def shaft_speed(self, shaft: str, driver_speed: float) -> float:
         """Signed rigid-body angular speed [rad/s] of ``shaft`` for a driver speed magnitude."""
@@ -69,6 +71,7 @@ def kinematics(spec: ModelSpec) -> Kinematics:
     # torques: the power entering a shaft leaves it through its driving gears, split
     # evenly when a shaft drives several meshes (statically determinate trains only)
     done: set[str] = set()
+    mtorque: dict[str, float] = {}
     todo = [driver]
     while todo:
         s = todo.pop(0)
@@ -81,9 +84,10 @@ def kinematics(spec: ModelSpec) -> Kinematics:
         share = torque_on_shaft.get(s, 0.0) / len(out)
         for m in out:
             gp, gg = gears[m.pinion], gears[m.gear]
+            mtorque[m.name] = share
             gtorque[m.pinion] = gtorque.get(m.pinion, 0.0) + share
             t_gear = share * gg.teeth / gp.teeth
             gtorque[m.gear] = gtorque.get(m.gear, 0.0) - t_gear
             torque_on_shaft[gg.shaft] = torque_on_shaft.get(gg.shaft, 0.0) + t_gear
             todo.append(gg.shaft)
-    return Kinematics(ratio, eps, gtorque, order)
+    return Kinematics(ratio, eps, gtorque, order, mtorque)

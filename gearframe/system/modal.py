@@ -30,10 +30,20 @@ def modes(system) -> Modes:
     ms = mean_system(system)
     K = ms.stiffness
     M = system.mass
-    w2, phi = scipy.linalg.eigh(K, M)
-    scale = np.max(np.abs(w2)) if w2.size else 1.0
-    rigid = np.abs(w2) < 1e-9 * scale
-    w2 = np.where(rigid, 0.0, w2)
+    r = rigid_rotation(system)
+    if np.linalg.norm(K @ r) <= 1e-9 * np.linalg.norm(K) * np.linalg.norm(r):
+        # deflate the kinematic rigid-body mode exactly: eigen-solve on its M-orthogonal complement
+        r = r / np.sqrt(r @ M @ r)
+        Q, _ = np.linalg.qr(np.column_stack([M @ r, np.eye(M.shape[0])]))
+        Q = Q[:, 1:]
+        w2, y = scipy.linalg.eigh(Q.T @ K @ Q, Q.T @ M @ Q)
+        w2 = np.concatenate([[0.0], w2])
+        phi = np.column_stack([r, Q @ y])
+        rigid = np.zeros(w2.size, dtype=bool)
+        rigid[0] = True
+    else:
+        w2, phi = scipy.linalg.eigh(K, M)
+        rigid = np.zeros(w2.size, dtype=bool)
     freq = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
     strain = np.einsum("ij,ik,kj->j", phi, K, phi)
     proj = ms.mesh_vectors @ phi  # (S, m)
@@ -43,6 +53,16 @@ def modes(system) -> Modes:
     md = Modes(freq, phi, np.clip(rho, 0.0, 1.0), rigid)
     system._cache["modes"] = md
     return md
+
+
+def rigid_rotation(system) -> np.ndarray:
+    """The train's rigid-body rotation (eq. 1): every shaft turns by its speed ratio."""
+    r = np.zeros(system.n)
+    for i, (sh, comp) in enumerate(zip(system.dofs.shaft, system.dofs.component)):
+        base = sh.split(".")[0]
+        if comp == "rz" and base in system.kin.speed_ratio:
+            r[i] = float(system.kin.speed_ratio[base])
+    return r
 
 
 def select_modes(system, n_modes: int, by: str = "strain_energy", fmax: float | None = None) -> np.ndarray:
