@@ -34,6 +34,9 @@ class ContactSolution:
     contact_cells: np.ndarray  #: (P,) Σ H_i  (eq. 18)
     te_under_load: np.ndarray  #: (P,) Σ k H V·q / Σ k H: approach along the contact normal [m]
     mesh_force: np.ndarray  #: (P,) Σ k_i H_i Δ_i [N], total normal contact force
+    approach: (
+        np.ndarray
+    )  #: (P,) te_under_load − e*: normal approach w.r.t. the perfect-geometry kinematics [m]
     iterations: int
     converged: bool
 
@@ -64,6 +67,7 @@ def solve_contact(
     load: np.ndarray,
     max_iterations: int = 50,
     regularization: float = 1e-12,
+    e_star: np.ndarray | None = None,
 ) -> ContactSolution:
     """Solve the unilateral contact problem at every position.
 
@@ -72,12 +76,22 @@ def solve_contact(
     support_stiffness : (12, 12) [SI] stiffness of the supports of the pair; it
         may be singular (pinion torsion held by the mesh only). A relative
         ``regularization`` (× largest diagonal term) is added to the diagonal
-        so that dofs touched neither by the supports nor by the mesh (e.g. axial
-        dofs of a spur pair) stay at zero instead of making the system singular.
+        terms that are (relatively) zero, so that dofs touched neither by the
+        supports nor by the mesh (e.g. axial dofs of a spur pair on radial
+        bearings) stay at zero instead of making the system singular.
     vectors : (P, C, 12) structure vectors V_i (eq. 7).
     k : (P, C) cell stiffnesses k_si [N/m]; cells with k ≤ 0 never touch.
     gap : (P, C) δe_i ≥ 0 [m].
     load : (12,) or (P, 12) external forces/moments on the pair dofs.
+    e_star : (P,) optional no-load excess e* of :func:`gaps_from_deviation`.
+
+    ``te_under_load`` is the stiffness-weighted mean of V_i·q over the
+    contacting cells: the elastic approach measured from the rigid-body
+    reference of eq. 1 (which already contains the no-load TE e*). The
+    approach relative to the perfect-geometry kinematics is
+    ``approach = te_under_load − e*`` (the penetration at a cell is
+    approach + e_i); it is independent of where the discrete maximum e* falls
+    and converges faster with the number of slices.
     """
     V = np.asarray(vectors, dtype=float)
     k = np.asarray(k, dtype=float)
@@ -90,9 +104,6 @@ def solve_contact(
     q = np.zeros((P, n))
     todo = np.ones(P, dtype=bool)
     it = 0
-    kmax_diag = np.einsum("pc,pci->pi", k, V * V).max(axis=1) if C else np.zeros(P)
-    reg = regularization * np.maximum(np.abs(np.diag(Ks)).max(), kmax_diag)  # (P,)
-    eye = np.eye(n)
     converged = False
     while it < max_iterations:
         it += 1
@@ -105,7 +116,11 @@ def solve_contact(
             H[rows, np.argmin(dd, axis=1)] = True
         w = k[idx] * H[idx]  # (p, C)
         Vi = V[idx]
-        A = Ks + np.einsum("pc,pci,pcj->pij", w, Vi, Vi) + reg[idx, None, None] * eye
+        A = Ks + np.einsum("pc,pci,pcj->pij", w, Vi, Vi)
+        ii = np.arange(n)
+        dg = A[:, ii, ii]
+        scale = regularization * np.abs(dg).max(axis=1, keepdims=True)
+        A[:, ii, ii] = dg + np.where(np.abs(dg) <= scale, scale, 0.0)  # only dofs held by nothing
         rhs = F[idx] + np.einsum("pc,pci->pi", w * d[idx], Vi)
         qi = np.linalg.solve(A, rhs[..., None])[..., 0]
         q[idx] = qi
@@ -134,6 +149,7 @@ def solve_contact(
         contact_cells=Hf.sum(axis=1),
         te_under_load=te,
         mesh_force=(kh * delta).sum(axis=1),
+        approach=te - (0.0 if e_star is None else np.asarray(e_star, dtype=float)),
         iterations=it,
         converged=converged,
     )

@@ -3,7 +3,7 @@ import math
 import pytest
 
 from gearframe import InputError
-from gearframe.geometry import GearGeometry, circle_pair, involute, inverse_involute, pair_geometry
+from gearframe.geometry import GearGeometry, circle_pair, inverse_involute, involute, pair_geometry
 from tests.mesh._pairs import DEG, table1
 
 

@@ -17,8 +17,15 @@ def table1(helical: bool = False, **kw):
     """Table 1: Z = 27/63, m = 4 mm, α = 20°, ha* = 1, hf* = 1.4, spur b = 72 mm or helical 16°, b = 36 mm."""
     beta = 16 * DEG if helical else 0.0
     b = 0.036 if helical else 0.072
-    base = dict(normal_module=4e-3, normal_pressure_angle=20 * DEG, helix_angle=beta, addendum_coefficient=1.0,
-                dedendum_coefficient=1.4, profile_shift=0.0, face_width=b)
+    base = dict(
+        normal_module=4e-3,
+        normal_pressure_angle=20 * DEG,
+        helix_angle=beta,
+        addendum_coefficient=1.0,
+        dedendum_coefficient=1.4,
+        profile_shift=0.0,
+        face_width=b,
+    )
     base.update(kw)
     p = GearGeometry(teeth=27, hand=1, **base)
     g = GearGeometry(teeth=63, hand=-1, **base)
@@ -33,8 +40,9 @@ def rigid_supports(stiffness: float = 1e13) -> np.ndarray:
     return K
 
 
-def analyse(pair, positions, slices=20, torque=1500.0, eps=1, stiffness=None, deviations=(), K=None,
-            gamma=0.0):
+def analyse(
+    pair, positions, slices=20, torque=1500.0, eps=1, stiffness=None, deviations=(), K=None, gamma=0.0
+):
     """Quasi-static contact of the pair at ``positions`` → (cells, solution, k, e_star)."""
     cells = cell_grid(pair, positions, slices, rotation_sign=eps)
     frame = mesh_frame(pair, center_line_angle=gamma, rotation_sign=eps)
@@ -47,5 +55,5 @@ def analyse(pair, positions, slices=20, torque=1500.0, eps=1, stiffness=None, de
     gap, e_star = gaps_from_deviation(e, cells.active)
     load = np.zeros(12)
     load[5] = eps * torque
-    sol = solve_contact(rigid_supports() if K is None else K, V, k, gap, load)
+    sol = solve_contact(rigid_supports() if K is None else K, V, k, gap, load, e_star=e_star)
     return cells, sol, k, e_star

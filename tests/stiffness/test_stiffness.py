@@ -46,7 +46,9 @@ def test_iso_table1_values():
     assert c_th == pytest.approx(NMMUM / q)
     # C_B with h_fP = 1.4 m_n: 1 + 0.5 (1.2 − 1.4) = 0.9
     assert single_stiffness(pr) == pytest.approx(c_th * 0.8 * 0.9)
-    assert mesh_stiffness_per_width(pr) == pytest.approx(single_stiffness(pr) * (0.75 * pr.transverse_contact_ratio + 0.25))
+    assert mesh_stiffness_per_width(pr) == pytest.approx(
+        single_stiffness(pr) * (0.75 * pr.transverse_contact_ratio + 0.25)
+    )
     prh = table1(True)
     zn1 = 27 / (math.cos(prh.base_helix_angle) ** 2 * math.cos(16 * DEG))
     assert prh.pinion.virtual_teeth == pytest.approx(zn1)
