@@ -12,8 +12,11 @@ interpolated linearly between the N samples. The Floquet multipliers are the
 eigenvalues of Φ; the periodic solution is asymptotically stable when every
 multiplier lies strictly inside the unit circle.
 
-Cost: one batched ``scipy.linalg.expm`` of (N·substeps) matrices of size 2n and a
-log₂-depth tree of batched matrix products (n = 25, N = 4096: ≈ 0.4 s).
+Two evaluations of the same second-order approximation: ``method="expm"``,
+one batched ``scipy.linalg.expm`` per sub-interval (reference; n = 25,
+N = 1024: ≈ 1 s), and the default ``method="strang"``, a Strang splitting
+about the mean system that needs a single exponential (≈ 20× faster). Both
+end with a log₂-depth tree of batched matrix products.
 """
 
 from __future__ import annotations
@@ -76,12 +79,42 @@ def state_matrices(
     return A, period / m, wc
 
 
+def _strang_monodromy(A: np.ndarray, dt: float, n: int) -> np.ndarray:
+    """Monodromy by Strang splitting A_j = A_0 + ΔA_j around the mean state matrix A_0.
+
+    exp(A_j Δt) ≈ P (I + ΔA_j Δt) P with P = exp(A_0 Δt/2), second order like the
+    midpoint rule and exact when Δk = 0; ΔA_j has only its lower-left block, so
+    exp(ΔA_j Δt) = I + ΔA_j Δt exactly. The product P D_{N−1} P² … P² D_0 P is
+    similar to Π_j (D_j Q), Q = exp(A_0 Δt), which is what is returned (same
+    eigenvalues, one matrix exponential in all).
+    """
+    A0 = A.mean(axis=0)
+    Q = sla.expm(A0 * dt)
+    X = (A[:, n:, :n] - A0[n:, :n]) * dt  # (m, n, n)
+    F = np.broadcast_to(Q, A.shape).copy()
+    F[:, n:, :] += X @ Q[:n, :]
+    return _tree_product(F)
+
+
 def floquet_samples(
-    mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, period: float, substeps: int = 1
+    mass: np.ndarray,
+    damping: np.ndarray,
+    stiffness: np.ndarray,
+    period: float,
+    substeps: int = 1,
+    method: str = "strang",
 ) -> FloquetResult:
-    """Floquet multipliers of M δ̈ + C δ̇ + K(t) δ = 0 from stiffness samples (N, n, n) [N/m]."""
+    """Floquet multipliers of M δ̈ + C δ̇ + K(t) δ = 0 from stiffness samples (N, n, n) [N/m].
+
+    ``method`` "strang" (default, one matrix exponential; see :func:`_strang_monodromy`)
+    or "expm" (exponential midpoint rule, one exponential per sub-interval).
+    """
     A, dt, _ = state_matrices(mass, damping, stiffness, period, substeps)
-    mu = np.linalg.eigvals(_tree_product(sla.expm(A * dt)))
+    if method == "expm":
+        Phi = _tree_product(sla.expm(A * dt))
+    else:
+        Phi = _strang_monodromy(A, dt, mass.shape[0])
+    mu = np.linalg.eigvals(Phi)
     rho = float(np.abs(mu).max())
     return FloquetResult(mu[np.argsort(-np.abs(mu))], rho, bool(rho < 1.0))
 
@@ -93,11 +126,11 @@ def monodromy(problem: ParametricProblem, substeps: int = 1) -> np.ndarray:
     return _tree_product(sla.expm(A * dt))
 
 
-def floquet(problem: ParametricProblem, substeps: int = 1) -> FloquetResult:
+def floquet(problem: ParametricProblem, substeps: int = 1, method: str = "strang") -> FloquetResult:
     """Floquet multipliers of the homogeneous problem over one period, and stability.
 
     ``stable`` is True when max|μ| < 1 (asymptotic stability). A rigid-body mode
     (multiplier 1) therefore counts as not stable.
     """
     p = problem
-    return floquet_samples(p.mass, p.damping, p.stiffness_samples(), p.period, substeps)
+    return floquet_samples(p.mass, p.damping, p.stiffness_samples(), p.period, substeps, method)

@@ -75,7 +75,7 @@ class IterativeSpectralMethod(PeriodicSolver):
         "max_iterations": Param(None, 200, "maximum number of iterations", kind="int", minimum=1),
         "acceleration": Param(None, "none", "'none' (relaxation, eq. 27–28) or 'anderson' mixing on the same fixed point", kind="str", choices=("none", "anderson")),
         "anderson_memory": Param(None, 8, "number of previous iterates Anderson mixing uses", kind="int", minimum=1),
-        "product": Param(None, "convolution", "products of convolution by 'convolution' (eq. 32 sums) or 'fft'", kind="str", choices=("convolution", "fft")),
+        "product": Param(None, "fft", "products of convolution by 'fft' (zero-padded, default: faster, see benchmarks) or 'convolution' (eq. 32 sums)", kind="str", choices=("convolution", "fft")),
         "criterion": Param(None, "energy+spectrum", "'energy' (eq. 29 only) or 'energy+spectrum' (also the relative change of the spectra)", kind="str", choices=("energy", "energy+spectrum")),
         "stability": Param(None, True, "compute the Floquet multipliers (stable)", kind="bool"),
         "floquet_substeps": Param(None, 1, "sub-intervals per sample in the Floquet monodromy", kind="int", minimum=1),

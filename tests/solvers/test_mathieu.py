@@ -57,3 +57,11 @@ def test_floquet_converges_with_substeps() -> None:
     rho1 = floquet(mathieu(2.0, EPS, ZETA, N=64), substeps=1).spectral_radius
     rho8 = floquet(mathieu(2.0, EPS, ZETA, N=64), substeps=8).spectral_radius
     assert abs(rho1 - rho8) < 1e-3 * rho8
+
+
+@pytest.mark.parametrize(("ratio", "eps"), [(2.0, 0.2), (1.9, 0.2), (1.0, 0.4)])
+def test_strang_monodromy_matches_exponential_midpoint(ratio: float, eps: float) -> None:
+    p = mathieu(ratio, eps, ZETA, N=64)
+    ref = floquet(p, substeps=16, method="expm").spectral_radius
+    assert abs(floquet(p).spectral_radius - ref) < 2e-3 * ref
+    assert abs(floquet(p, method="expm").spectral_radius - ref) < 2e-3 * ref
