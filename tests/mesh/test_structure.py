@@ -48,8 +48,9 @@ def test_spur_components_match_eq7(eps):
     a = pr.working_pressure_angle
     rb1, rb2 = pr.base_radius_pinion, pr.base_radius_gear
     z = c.z
-    # eq. 7 components in the (s along the centre line, t, z) frame: with the paper's axes the
-    # translational part of the line of action is (sin κ, ε cos κ) and the tilting arms are ±z.
+    # eq. 7 lists (u, v, w, φ, ψ, θ) with u axial: for γ = 0 its (v, w) ↔ our (x, y), u ↔ z, and
+    # with β_b = 0, η = z: V = {0, sin α, ε cos α, −ε η cos α, η sin α, ε Rb_p, 0, −sin α, −ε cos α,
+    # ε η cos α, −η sin α, ε Rb_g}, i.e. (x, y, z, rx, ry, rz) below.
     exp = np.zeros(V.shape)
     exp[..., 0] = math.sin(a)
     exp[..., 1] = eps * math.cos(a)
