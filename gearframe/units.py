@@ -7,6 +7,7 @@ carry ``units`` attrs that pint-xarray's ``.pint.quantify()`` understands.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,14 @@ pint.set_application_registry(ureg)
 Q_ = ureg.Quantity
 
 
+@functools.lru_cache(maxsize=4096)
+def _parse_string(text: str, unit: str | None) -> float:
+    """Cached core of :func:`parse_quantity` for strings (pint parsing is slow)."""
+    q = ureg.Quantity(text.strip())
+    target = ureg.Unit(unit) if unit else ureg.dimensionless
+    return float(np.asarray(q.to(target).magnitude))
+
+
 def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
     """Parse ``value`` (string, number or pint quantity) and return SI magnitude in ``unit``.
 
@@ -31,6 +40,8 @@ def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
         raise InputError(f"expected a quantity in {unit or 'dimensionless'}, got a boolean", path)
     if isinstance(value, (int, float, np.integer, np.floating)):
         out = float(value)
+    elif isinstance(value, str) and _cached_ok(value, unit):
+        out = _parse_string(value, unit)
     else:
         if isinstance(value, str):
             try:
@@ -60,6 +71,14 @@ def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
     if not np.isfinite(out):
         raise InputError(f"value {value!r} is not finite", path)
     return out
+
+
+def _cached_ok(text: str, unit: str | None) -> bool:
+    try:
+        _parse_string(text, unit)
+        return True
+    except Exception:  # the slow path below reports the precise error
+        return False
 
 
 def to_si_array(value: Any, unit: str, path: str = "") -> np.ndarray:

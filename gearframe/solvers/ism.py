@@ -70,7 +70,7 @@ class IterativeSpectralMethod(PeriodicSolver):
     parameters: ClassVar[dict[str, Param]] = {
         "tolerance": Param(None, 1e-6, "convergence threshold ε on R_α (eq. 29) and on the relative change of the spectra [-]", minimum=0.0),
         "relaxation": Param(None, 0.2, "relaxation factor σ of eq. (27–28); the paper uses 0.2 for spur gears [-]", minimum=0.0, maximum=0.95),
-        "energy_threshold": Param(None, 0.01, "energy share below which a spectral component is dropped (§4.3, 1 %) [-]; 0 keeps all", minimum=0.0, maximum=1.0),
+        "energy_threshold": Param(None, 0.001, "energy share below which a spectral component is dropped (§4.3, 1 %) [-]; 0 keeps all", minimum=0.0, maximum=1.0),
         "n_f": Param(None, 10.0, "f_max = n_f × max mesh frequency (§4.3) [-]", minimum=0.0),
         "max_iterations": Param(None, 200, "maximum number of iterations", kind="int", minimum=1),
         "acceleration": Param(None, "none", "'none' (relaxation, eq. 27–28) or 'anderson' mixing on the same fixed point", kind="str", choices=("none", "anderson")),

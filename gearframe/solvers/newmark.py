@@ -67,6 +67,7 @@ class Newmark(PeriodicSolver):
         "max_periods": Param(None, 400, "maximum number of periods integrated", kind="int", minimum=1),
         "substeps": Param(None, 1, "time steps per sample interval (Δt = T / (N·substeps))", kind="int", minimum=1),
         "contact": Param(None, True, "use the problem's ContactModel (unilateral contact) when it has one", kind="bool"),
+        "initial": Param(None, "linear", "contact path: start from the periodic orbit of the full-contact linearisation ('linear') or from rest ('rest')", kind="str", choices=("linear", "rest")),
         "steady_state": Param(None, "transient", "'transient' (period after period) or 'shooting' (periodic orbit of the scheme; linear only)", kind="str", choices=("transient", "shooting")),
         "max_contact_iterations": Param(None, 50, "active-set iterations per step (contact path)", kind="int", minimum=1),
         "stability": Param(None, True, "compute the Floquet multipliers (stable)", kind="bool"),
@@ -144,6 +145,15 @@ class Newmark(PeriodicSolver):
         f = _linear_refine(c.structural_force.T, s).T
         st = ContactStepper(p.mass, p.damping, c.structural_stiffness, w, k, off, f, dt, o["max_contact_iterations"])
         u, v = np.zeros(n), np.zeros(n)
+        if o["initial"] == "linear":
+            # start on the periodic orbit of the full-contact linear scheme: without contact
+            # loss that *is* the answer, with it only the nonlinear part has to settle
+            Kl, fl = c.linearised()
+            A, b = linear_maps(p.mass, p.damping, _linear_refine(Kl, s), _linear_refine(fl.T, s).T, dt)
+            Phi, beta = period_map(A, b)
+            z0 = np.linalg.solve(np.eye(2 * n) - Phi, beta)
+            if np.all(np.isfinite(z0)):
+                u, v = z0[:n].copy(), z0[n:].copy()
         fc, act = st.contact_force(0, u)
         guesses = st.full.copy()
         residuals: list[float] = []
