@@ -97,7 +97,7 @@ def sf_te_plot(ds: xr.Dataset, mesh: Any = None, *, peaks: xr.Dataset | None = N
         am = peaks["amplitude"].values.ravel()
         ok = np.isfinite(cs)
         sc = hv.Scatter((cs[ok], am[ok] * scale), kdims=[D["speed"]], vdims=[vdim], label="critical speeds")
-        sc = sc.opts(color="red", size=9, marker="x", backend="bokeh").opts(color="red", s=60, marker="x",
+        sc = sc.opts(color="red", size=9, marker="x", backend="bokeh").opts(color="red", s=40, marker="D",
                                                                           backend="matplotlib")
         over = over * sc
     return _style(over, title=f"{vdim.label} — {ds.attrs.get('model_name', '')}", width=width, height=height)

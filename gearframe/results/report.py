@@ -1,0 +1,89 @@
+"""``gearframe sweep``: a speed sweep to a zarr store, SF(TE) plots and a critical-speed summary."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from . import postprocess as pp
+
+__all__ = ["sweep_report", "critical_speed_summary"]
+
+
+def critical_speed_summary(ds: xr.Dataset, peaks: xr.Dataset, campbell: xr.Dataset | None = None) -> str:
+    """Text table of the SF(TE) peaks per mesh [rad/s, rpm, µm], with the nearest tooth critical speed."""
+    lines = [f"critical speeds (peaks of SF(TE)) — model {ds.attrs.get('model_name', '?')} "
+             f"(hash {ds.attrs.get('model_hash', '?')}), {ds.sizes['speed']} speeds "
+             f"{float(ds['speed'].min()):.4g}–{float(ds['speed'].max()):.4g} rad/s"]
+    extra = [d for d in peaks["critical_speed"].dims if d not in ("mesh", "peak")]
+    for idx in np.ndindex(*[peaks.sizes[d] for d in extra]):
+        sub = peaks.isel(dict(zip(extra, idx)))
+        head = ", ".join(f"{d}={sub[d].values.item()}" for d in extra)
+        for m in sub["mesh"].values:
+            pm = sub.sel(mesh=m)
+            cs, am = pm["critical_speed"].values, pm["amplitude"].values
+            ok = np.isfinite(cs)
+            order = float(ds["mesh_order"].sel(mesh=m)) if "mesh_order" in ds.coords else None
+            lines.append(f"  mesh {m}{' (' + head + ')' if head else ''}"
+                         f"{f', mesh order {order:g}' if order else ''}: {int(ok.sum())} peak(s)")
+            if not ok.any():
+                lines.append("    none found")
+            for s, a in zip(cs[ok], am[ok]):
+                note = ""
+                if campbell is not None:
+                    cc = campbell["critical_speed"].sel(mesh=m).where(campbell["significant"].sel(mesh=m))
+                    vals = cc.transpose("harmonic", "mode").values
+                    if np.isfinite(vals).any():
+                        h, j = np.unravel_index(int(np.nanargmin(np.abs(vals - s))), vals.shape)
+                        fn = float(campbell["natural_frequency"][j])
+                        note = (f"   nearest tooth critical speed {vals[h, j]:8.1f} rad/s "
+                                f"(mode at {fn:.0f} Hz, mesh harmonic {h + 1})")
+                lines.append(f"    {s:9.1f} rad/s  {s * 60 / (2 * np.pi):8.0f} rpm   SF(TE) {a * 1e6:8.3f} µm{note}")
+    return "\n".join(lines)
+
+
+def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "results.zarr", solver: str | None = None,
+                 scheduler: Any = None, plots: str | os.PathLike | None = None, progress: bool = True,
+                 modes: int | None = None, *, print_summary: bool = True, energy_threshold: float = 0.05,
+                 ) -> xr.Dataset:
+    """Run (or resume) a sweep into the zarr store ``out``, write ``sf_te.html``/``sf_te.png`` and print peaks.
+
+    ``speeds``: driver speeds (rad/s or a quantity; None: the model's
+    ``operation.speed``); ``plots``: folder for the figures (default: the
+    folder of ``out``); ``modes``: retained modes (default: the model's).
+    The summary lists, per mesh, the SF(TE) peaks with the nearest tooth
+    critical speed 2π f / order of a mode with ≥ ``energy_threshold`` mesh
+    strain energy. Returns the (lazy, store-backed) sweep dataset.
+    """
+    from .. import api
+    from ..analysis.sweep import sweep
+    from ..model import load
+    from . import plots as pl
+
+    model = load(model)
+    out = Path(out)
+    if out.suffix != ".zarr":
+        from ..errors import InputError
+
+        raise InputError(f"the sweep store must be a .zarr path, got {str(out)!r}", "--out")
+    opts = {} if modes is None else {"modes": modes}
+    ds = sweep(model, speeds, solver=solver, store=out, scheduler=scheduler, progress=progress, **opts)
+    ds = ds.load()
+    peaks = pp.find_critical_speeds(ds)
+    try:
+        cb = pp.campbell(api.modal(model), ds, energy_threshold=energy_threshold)
+    except Exception:  # pragma: no cover - the summary stays useful without the modal hint
+        cb = None
+    folder = Path(plots) if plots is not None else out.parent
+    fig = pl.critical_speeds_plot(ds, peaks)
+    html = pl.save_html(fig, folder / "sf_te.html", title=f"SF(TE) — {model.name}")
+    png = pl.save_png(fig, folder / "sf_te.png")
+    if print_summary:
+        print(f"sweep stored in {out}")
+        print(critical_speed_summary(ds, peaks, cb))
+        print(f"plots: {html}  {png}")
+    return ds
