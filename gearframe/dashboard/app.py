@@ -54,10 +54,16 @@ DEVIATION_TEMPLATES: dict[str, dict[str, Any]] = {
 }
 
 
-class LocalFast(pn.theme.Fast):
-    """The Fast design without its web font (Open Sans from an external host)."""
+class Fast(pn.theme.Fast):
+    """The Fast design without its web font (Open Sans from an external host).
+
+    Named ``Fast`` on purpose: Panel resolves a design's bundled files under the
+    lower-cased class name (``fast/js/fast_design.js``)."""
 
     _resources = {k: v for k, v in pn.theme.Fast._resources.items() if k != "font"}
+
+
+LocalFast = Fast
 
 
 def _split_quantity(value: Any) -> tuple[float, str] | None:
@@ -81,6 +87,17 @@ def _split_quantity(value: Any) -> tuple[float, str] | None:
 
 def _doc_alive(doc: Any) -> bool:
     return doc is not None and getattr(doc, "session_context", None) is not None
+
+
+_NEW_API = "label" in pn.widgets.Button.param  # panel >= 1.9: label/color instead of name/button_type
+
+
+def _btn(cls: Any, label: str, color: str, **kw: Any) -> Any:
+    return cls(**({"label": label, "color": color} if _NEW_API else {"name": label, "button_type": color}), **kw)
+
+
+def _named(cls: Any, label: str, **kw: Any) -> Any:
+    return cls(**({"label": label} if _NEW_API else {"name": label}), **kw)
 
 
 class Explorer(pn.viewable.Viewer):
@@ -444,27 +461,30 @@ class Explorer(pn.viewable.Viewer):
 
     def _build_widgets(self) -> None:
         w = pn.widgets
-        self.system_select = w.Select.from_param(self.param.system, name="System (catalog or upload)")
-        self.upload = w.FileInput(accept=".toml", multiple=False, name="Upload a model file (.toml)")
+        self.system_select = w.Select.from_param(self.param.system, name="System (catalog or upload)",
+                                                css_classes=["gf-system"])
+        self.upload = _named(w.FileInput, "Upload a model file (.toml)", accept=".toml", multiple=False,
+                                   css_classes=["gf-upload"])
         self.upload.param.watch(self._on_upload, "value")
         self.alert = pn.pane.Alert("", alert_type="danger", visible=False, sizing_mode="stretch_width",
                                    css_classes=["gf-error"])
-        self.run_button = w.Button(name="Run sweep", button_type="primary", css_classes=["gf-run"])
+        self.run_button = _btn(w.Button, "Run sweep", "primary", css_classes=["gf-run"])
         self.run_button.on_click(lambda _e: self.run())
         self.progress_bar = pn.indicators.Progress(value=0, max=100, sizing_mode="stretch_width",
                                                    bar_color="primary", css_classes=["gf-progress"])
         self.status_text = pn.pane.Markdown("", css_classes=["gf-status"])
-        self.clear_ref_button = w.Button(name="Clear reference", button_type="light")
+        self.selected_text = pn.pane.Markdown("", css_classes=["gf-selected"])
+        self.clear_ref_button = _btn(w.Button, "Clear reference", "light")
         self.clear_ref_button.on_click(lambda _e: self.clear_reference())
-        self.dev_add_model = w.Select(name="Add deviation", options=list(DEVIATION_TEMPLATES), width=150)
-        self.dev_add_mesh = w.Select(name="on mesh", options=[], width=110)
-        self.dev_add_button = w.Button(name="Add", button_type="light", width=60, align="end")
+        self.dev_add_model = _named(w.Select, "Add deviation", options=list(DEVIATION_TEMPLATES), width=150)
+        self.dev_add_mesh = _named(w.Select, "on mesh", options=[], width=110)
+        self.dev_add_button = _btn(w.Button, "Add", "light", width=60, align="end")
         self.dev_add_button.on_click(lambda _e: self.add_deviation(self.dev_add_mesh.value, self.dev_add_model.value))
         self.dev_box = pn.Column(sizing_mode="stretch_width")
-        self.nc_download = w.FileDownload(callback=self._nc_callback, filename="gearframe-run.nc",
-                                          label="Download dataset (netCDF)", button_type="success", disabled=True)
-        self.html_download = w.FileDownload(callback=self._html_callback, filename="gearframe-plots.html",
-                                            label="Download plots (HTML)", button_type="success", disabled=True)
+        self.nc_download = _btn(w.FileDownload, "Download dataset (netCDF)", "success", callback=self._nc_callback,
+                                filename="gearframe-run.nc", disabled=True)
+        self.html_download = _btn(w.FileDownload, "Download plots (HTML)", "success", callback=self._html_callback,
+                                  filename="gearframe-plots.html", disabled=True)
         self.sf_pane = pn.pane.HoloViews(None, sizing_mode="stretch_width", min_height=320, css_classes=["gf-sfte"])
         self.df_pane = pn.pane.HoloViews(None, sizing_mode="stretch_width", min_height=320)
         self.spectrum_pane = pn.pane.HoloViews(None, sizing_mode="stretch_width", min_height=300,
@@ -498,7 +518,7 @@ class Explorer(pn.viewable.Viewer):
         self.progress_bar.active = False
         self.status_text.object = self.status
         self.run_button.disabled = bool(self.running)
-        self.run_button.name = "Running…" if self.running else "Run sweep"
+        setattr(self.run_button, "label" if _NEW_API else "name", "Running…" if self.running else "Run sweep")
 
     @param.depends("model", watch=True)
     def _refresh_model_widgets(self) -> None:
@@ -507,7 +527,7 @@ class Explorer(pn.viewable.Viewer):
         self.dev_add_mesh.options = [m.name for m in self.model.spec.meshes]
         rows = []
         for path, label, value, _unit in self.deviation_fields():
-            fi = pn.widgets.FloatInput(name=label, value=value, sizing_mode="stretch_width")
+            fi = _named(pn.widgets.FloatInput, label, value=value, sizing_mode="stretch_width")
             fi.param.watch(partial(self._on_dev_value, path), "value")
             rows.append(fi)
         if not rows:
@@ -545,6 +565,8 @@ class Explorer(pn.viewable.Viewer):
 
     @param.depends("selected_speed", watch=True)
     def _refresh_selected(self) -> None:
+        self.selected_text.object = ("" if self.selected_speed is None else
+                                     f"Selected speed: **{self.selected_speed:.1f} rad/s** (click a curve to change)")
         if self.result is None:
             self.spectrum_pane.object = None
             self.dte_pane.object = None
@@ -600,14 +622,14 @@ class Explorer(pn.viewable.Viewer):
         return pn.Column(
             w.RadioButtonGroup.from_param(self.param.solver, name="Solver"),
             w.RangeSlider.from_param(self.param.speed_range, name="Speed range [rad/s]", step=10),
-            w.IntInput.from_param(self.param.speed_count, name="Speeds"),
+            w.IntInput.from_param(self.param.speed_count, name="Speeds", css_classes=["gf-speeds"]),
             w.IntInput.from_param(self.param.modes, name="Modes"),
             w.FloatInput.from_param(self.param.damping, name="Modal damping"),
             "**Deviations**", self.dev_box,
             pn.Row(self.dev_add_model, self.dev_add_mesh, self.dev_add_button),
             w.Checkbox.from_param(self.param.keep_reference, name="Keep the previous run as reference"),
             pn.Row(self.run_button, self.clear_ref_button),
-            self.progress_bar, self.status_text,
+            self.progress_bar, self.status_text, self.selected_text,
             self.nc_download, self.html_download,
             width=340)
 
@@ -635,7 +657,7 @@ class Explorer(pn.viewable.Viewer):
                        ("Modal", pn.Column(pn.widgets.IntSlider.from_param(self.param.selected_mode,
                                                                             name="Mode shape of mode", width=320),
                                            pn.panel(self.modal_view), sizing_mode="stretch_width")),
-                       ("Sweep", self.sweep_view()), dynamic=False, sizing_mode="stretch_width",
+                       ("Sweep", self.sweep_view()), dynamic=True, sizing_mode="stretch_width",
                        css_classes=["gf-tabs"])
 
     def __panel__(self) -> pn.viewable.Viewable:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import json
 import os
+import re
 import tempfile
 from typing import Any
 
@@ -74,6 +75,8 @@ def plot_html(obj: Any, title: str = "gearframe plots") -> io.StringIO:
 
     plot = hv.render(obj, backend="bokeh")
     html = file_html(plot, INLINE, title)
+    # Panel's ES-module shim is referenced by a server-relative path: useless in a standalone file
+    html = re.sub(r'<script src="static/[^"]*"></script>\s*', "", html)
     buf = io.StringIO(html)
     buf.seek(0)
     return buf

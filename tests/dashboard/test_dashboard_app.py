@@ -1,0 +1,152 @@
+"""The explorer's logic without a browser: state in param, synchronous runs, plot objects."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import holoviews as hv
+import numpy as np
+import pandas as pd
+import panel as pn
+import pytest
+
+from gearframe.dashboard import Explorer, plots
+from gearframe.model import catalog_path
+
+
+def curves(overlay) -> list:
+    return [el for el in overlay if type(el) is hv.Curve]
+
+
+CATALOG_SPUR = Path(catalog_path("single_stage_spur")).read_text()
+
+
+@pytest.fixture(scope="module")
+def app():
+    a = Explorer(system="single_stage_spur", speed_count=8, modes=10, speed_range=(100.0, 1500.0))
+    a.speed_range = (100.0, 1500.0)  # the model's default range is set on load
+    return a
+
+
+@pytest.fixture(scope="module")
+def ran(app):
+    ds = app.run(blocking=True)
+    assert ds is not None, app.error
+    return app
+
+
+def test_catalog_system_loads(app):
+    assert app.error == ""
+    assert app.model.name == "single-stage-spur"
+    t = app.tables()
+    assert set(t) == {"shafts", "gears", "meshes"}
+    assert len(t["shafts"]) == 2 and len(t["gears"]) == 2 and len(t["meshes"]) == 1
+    assert "mean_mesh_stiffness [N/m]" in app.mesh_report_table().index
+    assert isinstance(app.layout_plot(), hv.Overlay)
+    assert isinstance(app.quasi_static_plot(), hv.Layout)
+    tab = app.modal_table()
+    assert isinstance(tab, pd.DataFrame) and "ρ stage1 [%]" in tab
+    assert isinstance(app.mode_shape_plot(), hv.Layout)
+
+
+def test_sweep_dataset_and_plots(ran):
+    ds = ran.result
+    assert ds.sizes["speed"] == 8 and ds.sizes["mesh"] == 1
+    assert np.all(np.isfinite(ds.sf_te.values)) and np.all(ds.sf_te.values > 0)
+    np.testing.assert_allclose(ds.speed.values, np.linspace(100, 1500, 8))
+    assert ds.attrs["modes"] == 10 and ds.attrs["solver"] == "ism"
+    assert ran.progress == 100 and not ran.running and ran.status.startswith("done")
+    sf = ran.sf_te_plot()
+    assert isinstance(sf, hv.Overlay)
+    assert len(curves(sf)) == ds.sizes["mesh"]
+    assert isinstance(ran.dynamic_factor_plot(), hv.Overlay)
+    assert isinstance(ran.waterfall_plot(), hv.QuadMesh)
+    assert isinstance(ran.dte_plot(), hv.Overlay)
+    spec = ran.spectrum_plot()
+    labels = [el for el in spec if type(el) is hv.Labels]
+    assert len(labels) == 1 and "1×f_stage1" in list(labels[0].data.text)
+
+
+def test_tap_selects_nearest_computed_speed(ran):
+    for tap in ran._taps:
+        tap.event(x=510.0, y=0.0)
+        assert ran.selected_speed == pytest.approx(500.0)
+    assert ran.select_speed(1490) == pytest.approx(1500.0)
+    assert "500.0" in ran.spectrum_plot(speed=505).label or "500.0" in ran.spectrum_plot(speed=505).opts["title"]
+
+
+def test_reference_is_kept_and_overlaid(ran):
+    first = ran.result
+    ran.damping = 0.05
+    ran.run(blocking=True)
+    assert ran.reference is first
+    assert len(curves(ran.sf_te_plot())) == 2  # one mesh, run + reference
+    ran.damping = 0.1
+
+
+def test_downloads(ran, tmp_path):
+    import xarray as xr
+
+    buf = ran.dataset_netcdf()
+    p = tmp_path / "run.nc"
+    p.write_bytes(buf.getvalue())
+    back = xr.open_dataset(p)
+    z = back.dte_spectrum_real.values + 1j * back.dte_spectrum_imag.values
+    np.testing.assert_allclose(z, ran.result.dte_spectrum.values)
+    html = ran.plots_html().getvalue()
+    assert html.startswith("<!DOCTYPE html>") and "<script src=" not in html  # INLINE resources
+
+
+@pytest.mark.parametrize("data, needle", [
+    (CATALOG_SPUR.replace("teeth = 27", 'teeth = "many"').encode(), "gears[0].teeth"),
+    (CATALOG_SPUR.replace('pinion = "pinion"', 'pinion = "pinon"').encode(), "meshes[0].pinion"),
+    (b"schema = 'gearframe/1'\nname = [\n", "TOML syntax error"),
+    (b"\xff\xfe\x00garbage", "not a UTF-8 text file"),
+])
+def test_bad_upload_shows_alert(data, needle):
+    a = Explorer(system="single_stage_spur")
+    before = a.model
+    a.upload.filename = "bad.toml"
+    a.upload.value = data  # as the browser's FileInput does
+    assert needle in a.error and "bad.toml" in a.error
+    assert a.alert.visible and needle in a.alert.object
+    assert a.model is before  # the page keeps working on the previous model
+
+
+def test_good_upload_and_preload(tmp_path):
+    a = Explorer()
+    assert a.load_bytes(CATALOG_SPUR.replace('name = "single-stage-spur"', 'name = "mine"').encode(), "mine.toml")
+    assert a.model.name == "mine" and a.system == "upload: mine.toml" and not a.alert.visible
+    f = tmp_path / "m.toml"
+    f.write_text(CATALOG_SPUR)
+    b = Explorer(file=str(f))
+    assert b.system == "upload: m.toml" and b.error == ""
+
+
+def test_deviation_parameters_reach_the_run():
+    a = Explorer(system="single_stage_spur", speed_count=3, modes=8)
+    assert a.deviation_fields() == []
+    assert a.add_deviation("stage1", "tip_relief")
+    fields = {p: (v, u) for p, _label, v, u in a.deviation_fields()}
+    assert fields["meshes[0].deviations[0].depth"] == (20.0, "µm")
+    a.deviation_values = {"meshes[0].deviations[0].depth": 40.0}
+    m = a.run_model()
+    assert m.spec.meshes[0].deviations[0].params["depth"] == pytest.approx(40e-6)
+    a.deviation_values = {"meshes[0].deviations[0].depth": -5.0}
+    assert a.run(blocking=True) is None and "depth" in a.error and a.alert.visible
+
+
+def test_background_run_and_panel_objects():
+    a = Explorer(system="type_b_spur", speed_count=4, modes=8, chunk=1)
+    assert a.run() is None  # returns at once, runs in a thread
+    ds = a.wait(120)
+    assert ds is not None and ds.sizes["speed"] == 4 and ds.sizes["mesh"] == 2, a.error
+    assert len(curves(a.sf_te_plot())) == 2
+    assert isinstance(a.__panel__(), pn.viewable.Viewable)
+    assert isinstance(a.page(), pn.template.FastListTemplate)
+
+
+def test_order_labels():
+    names = plots.order_labels([0, 1, 27, 54, 26, 28.0, 3.5], {"stage1": 27.0}, {"input": 1.0, "output": 27 / 63})
+    assert names[:6] == ["mean", "1×input", "1×f_stage1", "2×f_stage1", "1×f_stage1−1×input", "1×f_stage1+1×input"]
+    assert names[6] == ""
