@@ -39,7 +39,10 @@ def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
     if isinstance(value, bool):
         raise InputError(f"expected a quantity in {unit or 'dimensionless'}, got a boolean", path)
     if isinstance(value, (int, float, np.integer, np.floating)):
-        out = float(value)
+        try:
+            out = float(value)
+        except OverflowError:
+            raise InputError(f"value {value!r} is too large", path) from None
     elif isinstance(value, str) and _cached_ok(value, unit):
         out = _parse_string(value, unit)
     else:
@@ -68,6 +71,8 @@ def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
             ) from None
         except (TypeError, ValueError):
             raise InputError(f"expected a scalar quantity, got {value!r}", path) from None
+        except Exception as exc:  # pint/numpy arithmetic on odd input (overflow, …) is still user input
+            raise InputError(f"cannot convert {value!r} to {unit or 'dimensionless'}: {exc}", path) from None
     if not np.isfinite(out):
         raise InputError(f"value {value!r} is not finite", path)
     return out

@@ -6,6 +6,7 @@ import copy
 import hashlib
 import json
 import os
+import re
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -74,6 +75,9 @@ def _jsonable(params: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+_PLAIN_KEY = re.compile(r"[\w\-]+")
+
+
 def _loc_to_path(loc: tuple[Any, ...]) -> str:
     out = ""
     for part in loc:
@@ -83,6 +87,8 @@ def _loc_to_path(loc: tuple[Any, ...]) -> str:
             continue
         elif isinstance(part, str) and ("[" in part or part.startswith("function")):
             continue
+        elif isinstance(part, str) and not _PLAIN_KEY.fullmatch(part):
+            out += f"[{part!r}]"  # a user-supplied key with spaces, newlines, …
         else:
             out += ("." if out else "") + str(part)
     return out.replace("schema_", "schema")
@@ -100,7 +106,7 @@ def _explain(err: Mapping[str, Any]) -> str:
     if kind == "literal_error" and err.get("loc", ("",))[0] == "schema":
         return f"unsupported schema {err.get('input')!r}; expected {SCHEMA_VERSION!r}"
     inp = err.get("input")
-    if kind not in ("missing",) and not isinstance(inp, (dict, list)):
+    if kind not in ("missing",) and not isinstance(inp, (dict, list)) and repr(inp) not in msg:
         msg += f" (got {inp!r})"
     return msg
 
@@ -108,6 +114,9 @@ def _explain(err: Mapping[str, Any]) -> str:
 def _read(path_or_dict: str | os.PathLike | Mapping[str, Any]) -> tuple[dict[str, Any], str]:
     if isinstance(path_or_dict, Mapping):
         return copy.deepcopy(dict(path_or_dict)), "<dict>"
+    if not isinstance(path_or_dict, (str, os.PathLike)):
+        raise InputError(
+            f"expected a model file path or a mapping, got {type(path_or_dict).__name__}", "<input>")
     path = Path(path_or_dict)
     src = path.name
     if not path.exists():
