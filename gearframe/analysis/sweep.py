@@ -246,7 +246,7 @@ def _plan(model, speed, over, solver, speed_chunk, opts) -> _Plan:
     # seed the process cache with the caller's model (its cached system is reused) and validate
     # every parameter point now, so that a bad path or value is an InputError at call time
     first = None
-    for idx, changes in plan.points():
+    for _idx, changes in plan.points():
         key = plan.key(changes)
         with _guard:
             _locks.setdefault(key, threading.Lock())
