@@ -524,7 +524,9 @@ class Explorer(pn.viewable.Viewer):
     def _refresh_model_widgets(self) -> None:
         if self.model is None:
             return
-        self.dev_add_mesh.options = [m.name for m in self.model.spec.meshes]
+        names = [m.name for m in self.model.spec.meshes]
+        self.dev_add_mesh.options = names
+        self.dev_add_mesh.value = names[0] if names else None
         rows = []
         for path, label, value, _unit in self.deviation_fields():
             fi = _named(pn.widgets.FloatInput, label, value=value, sizing_mode="stretch_width")
@@ -596,7 +598,7 @@ class Explorer(pn.viewable.Viewer):
                           "#### Mesh report", pn.pane.DataFrame(self.mesh_report_table(), float_format="{:.5g}".format),
                           sizing_mode="stretch_width"),
                 pn.Column(pn.pane.HoloViews(self.layout_plot(), sizing_mode="stretch_width", min_height=360),
-                          pn.pane.Markdown(f"```\n{self._system.summary()}\n```"), sizing_mode="stretch_width"),
+                          pn.pane.Str(self._system.summary(), styles={"font-size": "11px"}), sizing_mode="stretch_width"),
             ),
             sizing_mode="stretch_width", css_classes=["gf-overview"])
 

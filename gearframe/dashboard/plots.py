@@ -266,7 +266,7 @@ def order_labels(orders: Sequence[float], mesh_orders: Mapping[str, float],
 
 
 def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None,
-             n_labels: int = 8) -> hv.Overlay:
+             n_labels: int = 5) -> hv.Overlay:
     """|DTE spectrum| against order at the computed speed nearest ``speed``; the largest lines are
     labelled as mesh harmonics, shaft orders or side-bands."""
     s = nearest_speed(ds, speed)
