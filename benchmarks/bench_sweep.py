@@ -103,11 +103,13 @@ def main() -> None:
                          speed_chunk=1)
                 results.append(run_once(speeds, over, client, tmp / f"w{n}.zarr", f"distributed, {n} worker(s)"))
         results.append(run_once(speeds, over, None, tmp / "threads.zarr", "threads (default), 2 threads"))
+        print("load average:", os.getloadavg())
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     speedup = results[0]["wall_s"] / results[1]["wall_s"]
     rec = {"machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
-                       "gearframe": gf.__version__},
+                       "gearframe": gf.__version__, "load_average_1min_after": os.getloadavg()[0],
+                       "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS")},
            "speeds": a.speeds, "points": a.points, "results": results, "speedup_1_to_2_workers": speedup}
     Path(a.out).write_text(json.dumps(rec, indent=2))
     print("\n| scheduler | wall [s] | ms / speed | peak RSS client [MB] | peak RSS per worker [MB] | total [MB] |")
