@@ -1,0 +1,201 @@
+"""Validation of the whole chain against the paper (Velex & Ajmi, §4–§6) and time stepping.
+
+Each test names its reference (figure/section of the paper, or another solver
+in gearframe) and its tolerance. The speeds are few on purpose (the whole file
+runs in well under 4 minutes on 2 cores); ``docs/figures.py`` runs the same
+comparisons on denser sweeps for ``docs/validation.md``.
+"""
+
+from __future__ import annotations
+
+import copy
+import warnings
+
+import numpy as np
+import pytest
+
+import gearframe as gf
+
+pytestmark = pytest.mark.filterwarnings("ignore")
+
+
+def _raw(name: str) -> dict:
+    return copy.deepcopy(gf.load(name).raw)
+
+
+def _rel(a, b) -> np.ndarray:
+    """Relative difference a/b − 1 of two sf_te arrays (speed, mesh)."""
+    return np.asarray(a) / np.asarray(b) - 1.0
+
+
+def _harmonic_error(ds) -> np.ndarray:
+    """Per mesh: max |DTE_h − TE_h| over mesh harmonics h = 1..5, relative to |TE_1|."""
+    d = np.fft.rfft(ds.dte.values[0], axis=-1)
+    q = np.fft.rfft(ds.te_under_load.values, axis=-1)
+    out = []
+    for s in range(d.shape[0]):
+        k = int(round(ds.mesh_order.values[s] * ds.attrs["base_period_revolutions"]))
+        idx = [k * h for h in range(1, 6)]
+        out.append(np.abs(d[s, idx] - q[s, idx]).max() / np.abs(q[s, k]))
+    return np.array(out)
+
+
+# ---------------------------------------------------------------- Figure 9
+
+
+def test_ritz_25_modes_matches_full_system():
+    """Figure 9 / §4.1: 25 pseudo-modes reproduce eq. 14 (every elastic mode) within 2 %.
+
+    On the catalog unit (one element per shaft segment) 25 modes are exact because
+    the remaining modes carry no mesh strain energy; the shafts are therefore
+    refined to 4 elements per segment (109 elastic modes). Reference: ``reduced=False``.
+    Tolerance: max relative SF(TE) deviation ≤ 2 % over 200–1600 rad/s (paper: < 2 %);
+    5 modes must be visibly worse (> 5 %), i.e. the test can fail.
+    """
+    raw = _raw("single_stage_spur")
+    for s in raw["shafts"]:
+        s["elements_per_segment"] = 4
+    speeds = np.linspace(200.0, 1600.0, 8)
+    full = gf.run(raw, speeds, reduced=False, stability=False)
+    assert full.attrs["modes"] > 60
+    r25 = gf.run(raw, speeds, modes=25, stability=False)
+    r5 = gf.run(raw, speeds, modes=5, stability=False)
+    assert np.abs(_rel(r25.sf_te, full.sf_te)).max() < 0.02
+    assert np.abs(_rel(r5.sf_te, full.sf_te)).max() > 0.05
+
+
+# ------------------------------------------------------- Figures 10 and 22
+
+
+@pytest.mark.parametrize(
+    ("name", "speeds"),
+    [
+        ("single_stage_spur", [200.0, 500.0, 800.0, 1100.0, 1400.0, 1600.0]),
+        ("type_a_spur", [300.0, 700.0, 1100.0, 1500.0]),
+        ("type_b_spur", [200.0, 700.0, 900.0, 1200.0, 1500.0]),
+    ],
+)
+def test_ism_matches_newmark_with_contact(name, speeds):
+    """Figures 10 and 22: ISM vs Newmark with the normal-contact algorithm, SF(TE) within 5 %.
+
+    Reference: Newmark (contact=True, 64 steps per mesh period, the same modal basis).
+    Speeds where Newmark reports a loss of contact are excluded (the linearised
+    excitations of eq. 18–20 cannot follow it, §3.3); at least 3 speeds must remain.
+    """
+    a = gf.run(name, speeds, solver="ism")
+    b = gf.run(name, speeds, solver="newmark")
+    assert a.converged.all() and b.converged.all()
+    keep = ~b.contact_loss.values.any(axis=1)
+    assert keep.sum() >= 3
+    err = np.abs(_rel(a.sf_te, b.sf_te))[keep]
+    assert err.max() < 0.05, err
+
+
+def test_helical_ism_vs_linear_and_contact_newmark():
+    """Figure 10 (helical), §5.1: ISM within 1 % of *linear* Newmark, within 10 % of contact Newmark.
+
+    Linear Newmark (contact=False) integrates the same linearised eq. 14/22 as ISM,
+    so it checks the spectral solution itself (tolerance 1 %). Newmark with contact
+    uses the structure vector of each cell V_s(M_i); ISM uses the averaged V_ms of
+    eq. 8, whose bending-slope (φ, ψ) components depend on where the contact lines
+    lie across the helical face — the paper attributes its own high-speed
+    discrepancy to exactly this averaging. Tolerance against contact Newmark: 10 %.
+    """
+    speeds = [300.0, 600.0, 900.0, 1200.0, 1500.0]
+    a = gf.run("single_stage_helical", speeds)
+    lin = gf.run("single_stage_helical", speeds, solver="newmark", contact=False)
+    nl = gf.run("single_stage_helical", speeds, solver="newmark")
+    assert np.abs(_rel(a.sf_te, lin.sf_te)).max() < 0.01
+    assert np.abs(_rel(a.sf_te, nl.sf_te)).max() < 0.10
+
+
+# -------------------------------------------------------------- Figure 14
+
+
+def test_low_damping_contact_loss_departs_from_ism():
+    """Figure 14 (§5.1, modal damping 0.05): ISM and contact Newmark part where contact is lost.
+
+    Near the major tooth critical speed (≈ 700–750 rad/s) Newmark with contact
+    reports contact_loss and its SF(TE) departs from ISM by more than 15 %
+    (softening jump, single-sided impacts: not reproducible by ISM, §3.3). Away
+    from it (no contact loss in Newmark) the two agree within 5 %.
+    """
+    speeds = [300.0, 500.0, 700.0, 750.0, 1000.0, 1300.0]
+    a = gf.run("single_stage_spur", speeds, damping=0.05)
+    b = gf.run("single_stage_spur", speeds, solver="newmark", damping=0.05)
+    loss = b.contact_loss.values[:, 0]
+    err = np.abs(_rel(a.sf_te, b.sf_te))[:, 0]
+    assert loss[2] and loss[3]
+    assert err[loss].min() > 0.15
+    assert err[~loss].max() < 0.05
+
+
+# ----------------------------------------------------- low-speed limit (§3.3)
+
+
+@pytest.mark.parametrize("name", ["single_stage_spur", "single_stage_helical", "type_a_spur", "type_b_spur"])
+def test_low_speed_limit_is_quasi_static_te(name):
+    """§3.3: as speed → 0 the ISM DTE tends to the quasi-static TE under load.
+
+    Reference: ``te_under_load`` of the quasi-static contact analysis. Measure: the
+    first 5 mesh harmonics, max |DTE_h − TE_h| / |TE_1|. Tolerances: 3 % with the
+    default energy filter when the f_max cut (n_f = 10 mesh harmonics) is lifted,
+    0.5 % unfiltered. (With the paper's n_f = 10 the truncated rectangular Δk
+    spectrum of spur gears leaves 2.2–3.7 %: see docs/validation.md.)
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        filt = gf.run(name, [0.01], n_f=1000)
+        unfilt = gf.run(name, [0.01], n_f=1000, energy_threshold=0.0)
+    assert _harmonic_error(filt).max() < 0.03
+    assert _harmonic_error(unfilt).max() < 0.005
+
+
+# ------------------------------------------------ Figures 15 and 17 (§5.2)
+
+
+def test_filter_levels_agree():
+    """Figure 17: energy_threshold 0.01 (the paper's level) vs 0.001 (default), SF(TE) within 5 %.
+
+    Multi-harmonic excitation: short tip reliefs and pinion pitch errors (Figure 13 cases).
+    """
+    speeds = [200.0, 600.0, 1000.0, 1400.0]
+    for name in ("single_stage_spur_short_relief", "single_stage_spur_pitch_errors"):
+        a = gf.run(name, speeds, energy_threshold=0.001)
+        b = gf.run(name, speeds, energy_threshold=0.01)
+        assert np.abs(_rel(b.sf_te, a.sf_te)).max() < 0.05, name
+
+
+def test_samples_per_mesh_period():
+    """Figure 15: samples per mesh period. Reference 64 (the paper's §5.1 value).
+
+    Tolerances: 32 within 1 %, 24 within 6 % (measured: ≤ 0.5 % and 3–5.6 %, the
+    worst next to the major critical speed; point sampling of the rectangular spur
+    stiffness wave quantises its duty cycle ε_α − 1 = 0.711 to 17/24 = 0.708).
+    """
+    speeds = [300.0, 700.0, 1100.0, 1500.0]
+    sf = {}
+    for spm in (64, 32, 24):
+        raw = _raw("single_stage_spur")
+        raw["solver"]["samples_per_mesh_period"] = spm
+        sf[spm] = gf.run(raw, speeds).sf_te.values
+    assert np.abs(_rel(sf[32], sf[64])).max() < 0.01
+    assert np.abs(_rel(sf[24], sf[64])).max() < 0.06
+
+
+# -------------------------------------------------------------- Figure 18
+
+
+def test_partial_contact_misaligned():
+    """Figure 18 (§5.3): ℓ ≈ 0.87 (pinion inclination 1.02 mrad), ISM vs contact Newmark within 10 %.
+
+    Low/medium speeds (200–600 rad/s), below the major critical speed. The contact
+    index is checked against the catalog's ≈ 85 % (tolerance ±3 points).
+    """
+    name = "single_stage_spur_misaligned"
+    ell = float(gf.quasi_static(name).contact_index.values[0])
+    assert 0.82 < ell < 0.90
+    speeds = [200.0, 400.0, 600.0]
+    a = gf.run(name, speeds)
+    b = gf.run(name, speeds, solver="newmark")
+    assert np.abs(_rel(a.sf_te, b.sf_te)).max() < 0.10
