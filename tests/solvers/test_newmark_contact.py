@@ -13,7 +13,8 @@ def test_heavy_load_identical_to_linear() -> None:
     # x̄o = 100 µm ≫ dynamic amplitude (≈ 50 µm peak, ζ = 0.1 at resonance): never loses contact
     p = gear_oscillator(load=1e4, zeta=0.1)
     nl = get("newmark").solve(p)
-    lin = get("newmark").solve(p, contact=False)
+    # the exact periodic orbit of the same linear scheme (the contact path starts on it)
+    lin = get("newmark").solve(p, contact=False, steady_state="shooting")
     assert nl.info["path"] == "contact" and lin.info["path"] == "linear"
     assert nl.converged and lin.converged
     assert not nl.info["contact_loss"].any() and not nl.info["total_contact_loss"].any()
