@@ -1,0 +1,31 @@
+"""``gearframe sweep``: store, sf_te.html/png next to it, printed critical speeds; resume on re-run."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gearframe.cli import main
+from gearframe.results.store import load_results
+
+
+def test_cli_sweep_catalog_name(tmp_path, capsys):
+    out = tmp_path / "out" / "single_stage_spur.zarr"
+    rc = main(["sweep", "single_stage_spur", "--speed", "100:1600:24", "--out", str(out), "--no-progress"])
+    text = capsys.readouterr().out
+    assert rc == 0, text
+    assert (tmp_path / "out" / "sf_te.html").stat().st_size > 100_000
+    assert (tmp_path / "out" / "sf_te.png").read_bytes()[:4] == b"\x89PNG"
+    ds = load_results(out)
+    assert ds.sizes["speed"] == 24
+    np.testing.assert_allclose(ds["speed"].values, np.linspace(100, 1600, 24))
+    assert "critical speeds" in text and "stage1" in text and "rad/s" in text
+    peak_lines = [ln for ln in text.splitlines() if "rpm" in ln and "SF(TE)" in ln]
+    assert peak_lines  # the single-stage unit has resonances in 100-1600 rad/s
+    # a second run resumes (nothing to compute) and prints the same summary
+    rc = main(["sweep", "single_stage_spur", "--speed", "100:1600:24", "--out", str(out), "--no-progress"])
+    assert rc == 0
+    assert [ln for ln in capsys.readouterr().out.splitlines() if "rpm" in ln] == peak_lines
+    # a different model into the same store is refused with a one-line error (exit 2)
+    rc = main(["sweep", "type_a_spur", "--speed", "100:1600:24", "--out", str(out), "--no-progress"])
+    assert rc == 2
+    assert "another store path" in capsys.readouterr().err
