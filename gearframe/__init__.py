@@ -40,8 +40,9 @@ def __getattr__(name: str):  # lazy: importing gearframe stays cheap for the CLI
         from .solvers.problem import ParametricProblem
 
         return ParametricProblem
-    if name == "solvers":
+    if name in ("solvers", "model", "api", "results", "analysis", "system", "mesh", "geometry", "elements",
+                "deviations", "stiffness", "dashboard", "units", "cli"):
         import importlib
 
-        return importlib.import_module(".solvers", __name__)
+        return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'gearframe' has no attribute {name!r}")
