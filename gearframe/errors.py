@@ -44,3 +44,8 @@ def suggest(name: str, choices: Iterable[str]) -> str:
     if close:
         return f"did you mean '{close[0]}'?"
     return "expected one of: " + (", ".join(repr(c) for c in choices) if choices else "(none defined)")
+
+
+class SolverWarning(RuntimeWarning):
+    """A solution that exists but should not be trusted as is: non-convergence,
+    Floquet instability, or a loss of contact the linearised model cannot represent."""

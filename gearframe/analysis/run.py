@@ -53,7 +53,34 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
                 contact=bool(contact))
     problems = [b.at_speed(float(s)) for s in speeds]
     sols = _solve_all(slv, problems, solver_opts, progress)
-    return results_dataset(b, speeds, sols, name, solver_opts)
+    ds = results_dataset(b, speeds, sols, name, solver_opts)
+    _warn_flags(ds)
+    return ds
+
+
+def _warn_flags(ds: xr.Dataset) -> None:
+    """Say so, once per run, where results need care (they are flagged in the dataset too)."""
+    import warnings
+
+    from ..errors import SolverWarning
+
+    def speeds(mask) -> str:
+        v = ds.speed.values[np.asarray(mask)]
+        s = ", ".join(f"{x:.4g}" for x in v[:6])
+        return s + (f", … ({v.size} in all)" if v.size > 6 else "")
+
+    bad = ~ds.converged.values
+    if bad.any():
+        warnings.warn(f"{ds.attrs['solver']} did not converge at {speeds(bad)} rad/s (see 'converged', "
+                      "'iterations'; try acceleration='anderson' for ism)", SolverWarning, stacklevel=3)
+    unstable = ~ds.stable.values & ds.stability_known.values
+    if unstable.any():
+        warnings.warn(f"periodic solution unstable (Floquet) at {speeds(unstable)} rad/s: a parametric "
+                      "instability; the response there grows until contact is lost", SolverWarning, stacklevel=3)
+    if ds.attrs["solver"] != "newmark" and ds.total_contact_loss.values.any():
+        warnings.warn(f"tooth separation predicted at {speeds(ds.total_contact_loss.values.any(axis=1))} rad/s: "
+                      "the linearised excitations (eq. 18-20) do not hold there; check with solver='newmark'",
+                      SolverWarning, stacklevel=3)
 
 
 def _solve_all(slv, problems, options, progress):
