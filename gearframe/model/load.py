@@ -152,7 +152,12 @@ def load(path_or_dict: str | os.PathLike | Mapping[str, Any] | Model, source: st
         spec = ModelSpec.model_validate(raw)
     except ValidationError as exc:
         err = exc.errors()[0]
-        raise InputError(_explain(err), f"{src}: {_loc_to_path(err['loc'])}") from None
+        loc = _loc_to_path(err["loc"])
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, InputError):  # raised by a model validator naming its sub-field
+            sub = InputError(cause.message, cause.path).at(loc) if loc else cause
+            raise InputError(cause.message, f"{src}: {sub.path}" if sub.path else src) from None
+        raise InputError(_explain(err), f"{src}: {loc}" if loc else src) from None
     except InputError as exc:  # raised inside a validator without a location
         raise exc.at(src) from None
     except (TypeError, ValueError) as exc:

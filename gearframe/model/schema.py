@@ -11,6 +11,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from ..errors import InputError
 from .quantities import (
     Angle,
     AngularSpeed,
@@ -28,6 +29,11 @@ from .quantities import (
 )
 
 SCHEMA_VERSION = "gearframe/1"
+
+
+def _field_error(field: str, message: str) -> InputError:
+    """A validator error that names the sub-field at fault (``load`` appends it to the location)."""
+    return InputError(message, field)
 
 
 class Strict(BaseModel):
@@ -72,11 +78,12 @@ class Shaft(Strict):
             if len(v) == 1:
                 v = v * n
             if len(v) != n:
-                raise ValueError(f"{field} has {len(v)} values but lengths has {n} segments")
+                raise _field_error(field, f"{field} has {len(v)} values but lengths has {n} segments")
             setattr(self, field, v)
         for i, (do, di) in enumerate(zip(self.outer_diameters, self.inner_diameters)):
             if di >= do:
-                raise ValueError(f"segment {i}: inner diameter {di:g} m must be smaller than outer {do:g} m")
+                raise _field_error(f"inner_diameters[{i}]",
+                                   f"segment {i}: inner diameter {di:g} m must be smaller than outer {do:g} m")
         return self
 
     @property
@@ -148,9 +155,9 @@ class Gear(NodeRef):
         import math
 
         if not (0 < self.normal_pressure_angle < math.radians(45)):
-            raise ValueError("normal_pressure_angle must lie between 0 and 45 deg")
+            raise _field_error("normal_pressure_angle", "normal_pressure_angle must lie between 0 and 45 deg")
         if abs(self.helix_angle) >= math.radians(45):
-            raise ValueError("helix_angle must lie within ±45 deg")
+            raise _field_error("helix_angle", "helix_angle must lie within ±45 deg")
         if self.normal_module is None and self.base_diameter is None and self.pitch_diameter is None:
             raise ValueError("give normal_module (flank geometry), or base_diameter or pitch_diameter")
         if self.hand is None:
@@ -193,9 +200,9 @@ class SpeedRange(Strict):
     @model_validator(mode="after")
     def _order(self) -> SpeedRange:
         if self.start <= 0 or self.stop <= 0:
-            raise ValueError("speeds must be > 0 rad/s")
+            raise _field_error("start" if self.start <= 0 else "stop", "speeds must be > 0 rad/s")
         if self.stop < self.start:
-            raise ValueError("stop must be >= start")
+            raise _field_error("stop", "stop must be >= start")
         return self
 
 
