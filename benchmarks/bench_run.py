@@ -29,7 +29,14 @@ import numpy as np
 
 import gearframe as gf
 
-UNITS = ["single_stage_spur", "single_stage_helical", "type_a_spur", "type_a_helical", "type_b_spur", "type_b_helical"]
+UNITS = [
+    "single_stage_spur",
+    "single_stage_helical",
+    "type_a_spur",
+    "type_a_helical",
+    "type_b_spur",
+    "type_b_helical",
+]
 SPEEDS = np.linspace(10.0, 1600.0, 160)
 
 
@@ -101,10 +108,21 @@ def ism_scaling(quick: bool = False) -> dict:
         t, _ = _timed(lambda: gf.run(raw, sp, modes=25))  # noqa: B023
         t_ns, _ = _timed(lambda: gf.run(raw, sp, modes=25, stability=False))  # noqa: B023
         t_full, ds = _timed(lambda: gf.run(raw, sp[::4], reduced=False, stability=False))  # noqa: B023
-        out["dofs"].append(dict(elements_per_segment=eps, dofs=n_dof, ism_25_s=t, ism_25_nostab_s=t_ns,
-                                full_modes=int(ds.attrs["modes"]), full_nostab_s_per_speed=t_full / sp[::4].size))
-        print(f"dofs {n_dof:4d} (elements/segment {eps}): ISM 25 modes {t:6.2f} s, no stab {t_ns:6.2f} s; "
-              f"unreduced ({ds.attrs['modes']} modes, no stab) {t_full / sp[::4].size * 1e3:7.1f} ms/speed", flush=True)
+        out["dofs"].append(
+            dict(
+                elements_per_segment=eps,
+                dofs=n_dof,
+                ism_25_s=t,
+                ism_25_nostab_s=t_ns,
+                full_modes=int(ds.attrs["modes"]),
+                full_nostab_s_per_speed=t_full / sp[::4].size,
+            )
+        )
+        print(
+            f"dofs {n_dof:4d} (elements/segment {eps}): ISM 25 modes {t:6.2f} s, no stab {t_ns:6.2f} s; "
+            f"unreduced ({ds.attrs['modes']} modes, no stab) {t_full / sp[::4].size * 1e3:7.1f} ms/speed",
+            flush=True,
+        )
     raw = _raw("single_stage_spur")
     for s in raw["shafts"]:
         s["elements_per_segment"] = 4
@@ -122,10 +140,19 @@ def ism_scaling(quick: bool = False) -> dict:
         sf = ds.sf_te.values
         ref = sf if ref is None else ref
         kept = int((np.abs(ds.dte_spectrum.values[sp.size // 2, 0]) > 0).sum())
-        out["harmonics"].append(dict(energy_threshold=thr, ism_nostab_s=t, nonzero_orders_at_mid_speed=kept,
-                                     max_sf_diff_vs_unfiltered=float(np.abs(sf / ref - 1).max())))
-        print(f"energy_threshold {thr:g}: ISM (no stab) {t:6.2f} s, {kept} non-zero DTE orders kept at "
-              f"{sp[sp.size // 2]:.0f} rad/s, max dSF vs unfiltered {np.abs(sf / ref - 1).max() * 100:.2f} %", flush=True)
+        out["harmonics"].append(
+            dict(
+                energy_threshold=thr,
+                ism_nostab_s=t,
+                nonzero_orders_at_mid_speed=kept,
+                max_sf_diff_vs_unfiltered=float(np.abs(sf / ref - 1).max()),
+            )
+        )
+        print(
+            f"energy_threshold {thr:g}: ISM (no stab) {t:6.2f} s, {kept} non-zero DTE orders kept at "
+            f"{sp[sp.size // 2]:.0f} rad/s, max dSF vs unfiltered {np.abs(sf / ref - 1).max() * 100:.2f} %",
+            flush=True,
+        )
     return out
 
 

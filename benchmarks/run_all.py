@@ -29,7 +29,9 @@ def main(argv=None) -> int:  # noqa: ANN001
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     found = sorted(p.stem for p in HERE.glob("bench_*.py"))
-    wanted = args.names or sorted(set(KNOWN) | set(found), key=lambda n: (n not in KNOWN, KNOWN.index(n) if n in KNOWN else 0, n))
+    wanted = args.names or sorted(
+        set(KNOWN) | set(found), key=lambda n: (n not in KNOWN, KNOWN.index(n) if n in KNOWN else 0, n)
+    )
     summary = []
     for name in wanted:
         path = HERE / f"{name}.py"

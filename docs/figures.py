@@ -59,7 +59,9 @@ def fig_ritz() -> dict:
         out["max_dev_percent"][m] = float(dev.max())
         ax[0].plot(sp, ds.sf_te[:, 0] * UM, marker=mk, ms=3, lw=0.8, label=f"{m} modes")
         ax[1].semilogy(sp, np.maximum(dev, 1e-4), marker=mk, ms=3, label=f"{m} modes (max {dev.max():.2f} %)")
-    ax[0].set(xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]", title="single-stage spur, shafts 4 el./segment")
+    ax[0].set(
+        xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]", title="single-stage spur, shafts 4 el./segment"
+    )
     ax[1].axhline(2, color="r", ls="--", lw=0.8)
     ax[1].set(xlabel="pinion speed [rad/s]", ylabel="|SF/SF_eq14 − 1| [%]", title="Ritz vs direct (Figure 9)")
     for a in ax:
@@ -71,8 +73,14 @@ def fig_ritz() -> dict:
 
 def fig_ism_newmark() -> dict:
     """Figures 10 and 22: SF(TE) vs speed, ISM and contact Newmark, every catalog unit."""
-    units = ["single_stage_spur", "single_stage_helical", "type_a_spur", "type_a_helical", "type_b_spur",
-             "type_b_helical"]
+    units = [
+        "single_stage_spur",
+        "single_stage_helical",
+        "type_a_spur",
+        "type_a_helical",
+        "type_b_spur",
+        "type_b_helical",
+    ]
     sp = np.linspace(20.0, 1600.0, 80)
     fig, axes = plt.subplots(3, 2, figsize=(12, 11))
     out = {}
@@ -84,10 +92,15 @@ def fig_ism_newmark() -> dict:
         nm = gf.run(name, sp_nm, solver="newmark")
         loss = nm.contact_loss.values.any(axis=1)
         err = np.abs(_rel(ism_at.sf_te, nm.sf_te))
-        row = {"newmark_speeds": int(sp_nm.size), "speeds_with_contact_loss": [float(v) for v in sp_nm[loss]],
-               "max_diff_percent_no_loss": float(err[~loss].max() * 100) if (~loss).any() else None,
-               "max_diff_percent_all": float(err.max() * 100),
-               "speed_of_max_no_loss": float(sp_nm[~loss][err[~loss].max(axis=1).argmax()]) if (~loss).any() else None}
+        row = {
+            "newmark_speeds": int(sp_nm.size),
+            "speeds_with_contact_loss": [float(v) for v in sp_nm[loss]],
+            "max_diff_percent_no_loss": float(err[~loss].max() * 100) if (~loss).any() else None,
+            "max_diff_percent_all": float(err.max() * 100),
+            "speed_of_max_no_loss": float(sp_nm[~loss][err[~loss].max(axis=1).argmax()])
+            if (~loss).any()
+            else None,
+        }
         for j, mesh in enumerate(ism.mesh.values):
             c = f"C{j}"
             ax.plot(sp, ism.sf_te[:, j] * UM, "-", color=c, label=f"{mesh} ISM")
@@ -98,8 +111,11 @@ def fig_ism_newmark() -> dict:
             lin = gf.run(name, sp_nm, solver="newmark", contact=False)
             ax.plot(sp_nm, lin.sf_te[:, 0] * UM, "+", color="k", label="Newmark linear (contact=False)")
             row["max_diff_percent_vs_linear"] = float(np.abs(_rel(ism_at.sf_te, lin.sf_te)).max() * 100)
-        ax.set(title=f"{name}  (max |Δ| {row['max_diff_percent_no_loss']:.1f} % w/o contact loss)",
-               xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]")
+        ax.set(
+            title=f"{name}  (max |Δ| {row['max_diff_percent_no_loss']:.1f} % w/o contact loss)",
+            xlabel="pinion speed [rad/s]",
+            ylabel="SF(TE) [µm]",
+        )
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
         out[name] = row
@@ -120,14 +136,21 @@ def fig_damping() -> dict:
     ax.plot(sp, ism.sf_te[:, 0] * UM, "-", label="ISM")
     ax.plot(sp, nm.sf_te[:, 0] * UM, "o-", mfc="none", ms=4, lw=0.6, label="Newmark (contact)")
     ax.plot(sp[loss], nm.sf_te[loss, 0] * UM, "x", color="r", ms=8, label="Newmark: contact loss")
-    ax.set(xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]", title="single-stage spur, modal damping 0.05 (Figure 14)")
+    ax.set(
+        xlabel="pinion speed [rad/s]",
+        ylabel="SF(TE) [µm]",
+        title="single-stage spur, modal damping 0.05 (Figure 14)",
+    )
     ax.legend()
     ax.grid(alpha=0.3)
-    out = {"speeds_with_loss": [float(v) for v in sp[loss]], "max_diff_loss_percent": float(err[loss].max()),
-           "max_diff_no_loss_percent": float(err[~loss].max()),
-           "speed_max_diff_no_loss": float(sp[~loss][err[~loss].argmax()]),
-           "peak_ism": (float(sp[ism.sf_te[:, 0].argmax()]), float(ism.sf_te[:, 0].max() * UM)),
-           "peak_newmark": (float(sp[nm.sf_te[:, 0].argmax()]), float(nm.sf_te[:, 0].max() * UM))}
+    out = {
+        "speeds_with_loss": [float(v) for v in sp[loss]],
+        "max_diff_loss_percent": float(err[loss].max()),
+        "max_diff_no_loss_percent": float(err[~loss].max()),
+        "speed_max_diff_no_loss": float(sp[~loss][err[~loss].argmax()]),
+        "peak_ism": (float(sp[ism.sf_te[:, 0].argmax()]), float(ism.sf_te[:, 0].max() * UM)),
+        "peak_newmark": (float(sp[nm.sf_te[:, 0].argmax()]), float(nm.sf_te[:, 0].max() * UM)),
+    }
     out["figure"] = _save(fig, "damping005")
     return out
 
@@ -137,16 +160,25 @@ def fig_filter() -> dict:
     sp = np.linspace(20.0, 1600.0, 80)
     out = {}
     fig, axes = plt.subplots(1, 2, figsize=(12, 4))
-    for name, ax in zip(("single_stage_spur_short_relief", "single_stage_spur_pitch_errors"), axes, strict=True):
+    for name, ax in zip(
+        ("single_stage_spur_short_relief", "single_stage_spur_pitch_errors"), axes, strict=True
+    ):
         res = {}
         for thr, st in ((0.0, "k-"), (0.001, "C0--"), (0.01, "C1:")):
             t0 = time.perf_counter()
             res[thr] = gf.run(name, sp, energy_threshold=thr, stability=False)
             res[thr].attrs["t"] = time.perf_counter() - t0
-            ax.plot(sp, res[thr].sf_te[:, 0] * UM, st, label=f"energy_threshold {thr:g} ({res[thr].attrs['t']:.1f} s)")
-        out[name] = {"0.01_vs_0.001_percent": float(np.abs(_rel(res[0.01].sf_te, res[0.001].sf_te)).max() * 100),
-                     "0.001_vs_0_percent": float(np.abs(_rel(res[0.001].sf_te, res[0.0].sf_te)).max() * 100),
-                     "time_s": {str(k): v.attrs["t"] for k, v in res.items()}}
+            ax.plot(
+                sp,
+                res[thr].sf_te[:, 0] * UM,
+                st,
+                label=f"energy_threshold {thr:g} ({res[thr].attrs['t']:.1f} s)",
+            )
+        out[name] = {
+            "0.01_vs_0.001_percent": float(np.abs(_rel(res[0.01].sf_te, res[0.001].sf_te)).max() * 100),
+            "0.001_vs_0_percent": float(np.abs(_rel(res[0.001].sf_te, res[0.0].sf_te)).max() * 100),
+            "time_s": {str(k): v.attrs["t"] for k, v in res.items()},
+        }
         ax.set(title=name, xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
@@ -186,14 +218,22 @@ def fig_misalignment() -> dict:
         nm = gf.run(raw, sp_nm, solver="newmark")
         err = np.abs(_rel(ism_at.sf_te, nm.sf_te))[:, 0] * 100
         low = sp_nm <= 650
-        out[incl] = {"ell": ell, "max_diff_low_medium_percent": float(err[low].max()),
-                     "max_diff_percent": float(err.max()), "ism_converged": bool(ism.converged.all()),
-                     "ism_stable": bool(ism.stable.all()),
-                     "diff_percent": {float(s): float(e) for s, e in zip(sp_nm, err, strict=True)}}
+        out[incl] = {
+            "ell": ell,
+            "max_diff_low_medium_percent": float(err[low].max()),
+            "max_diff_percent": float(err.max()),
+            "ism_converged": bool(ism.converged.all()),
+            "ism_stable": bool(ism.stable.all()),
+            "diff_percent": {float(s): float(e) for s, e in zip(sp_nm, err, strict=True)},
+        }
         c = f"C{j}"
         ax.plot(sp, ism.sf_te[:, 0] * UM, "-", color=c, label=f"{incl}, ℓ = {ell:.2f}, ISM")
         ax.plot(sp_nm, nm.sf_te[:, 0] * UM, "o", mfc="none", color=c, label=f"{incl}, Newmark (contact)")
-    ax.set(xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]", title="single-stage spur, pinion misalignment (Figure 18)")
+    ax.set(
+        xlabel="pinion speed [rad/s]",
+        ylabel="SF(TE) [µm]",
+        title="single-stage spur, pinion misalignment (Figure 18)",
+    )
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     out["figure"] = _save(fig, "misalignment")
@@ -211,9 +251,15 @@ def fig_stiffness() -> dict:
         lim = n if n <= 256 else 3 * 64 + 1  # about three stage-1 mesh periods
         for j, mesh in enumerate(qs.mesh.values):
             ax.plot(ang[:lim], qs.mesh_stiffness[j, :lim] / 1e9, label=str(mesh))
-        out[name] = {"mean_mesh_stiffness_N_per_m": [float(v) for v in qs.mean_mesh_stiffness.values],
-                     "min_max": [(float(v.min()), float(v.max())) for v in qs.mesh_stiffness.values]}
-        ax.set(title=f"{name}: Σ k_si H(Δso) (eq. 19)", xlabel="driver angle [deg]", ylabel="mesh stiffness [GN/m]")
+        out[name] = {
+            "mean_mesh_stiffness_N_per_m": [float(v) for v in qs.mean_mesh_stiffness.values],
+            "min_max": [(float(v.min()), float(v.max())) for v in qs.mesh_stiffness.values],
+        }
+        ax.set(
+            title=f"{name}: Σ k_si H(Δso) (eq. 19)",
+            xlabel="driver angle [deg]",
+            ylabel="mesh stiffness [GN/m]",
+        )
         ax.legend()
         ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -226,8 +272,9 @@ def fig_relief() -> dict:
     sp = np.linspace(20.0, 1600.0, 80)
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     out = {}
-    for row, (base, rel) in enumerate((("type_a_spur", "type_a_spur_long_relief"),
-                                       ("type_b_spur", "type_b_spur_long_relief"))):
+    for row, (base, rel) in enumerate(
+        (("type_a_spur", "type_a_spur_long_relief"), ("type_b_spur", "type_b_spur_long_relief"))
+    ):
         a = gf.run(base, sp, stability=False)
         b = gf.run(rel, sp, stability=False)
         out[base] = {}
@@ -237,9 +284,11 @@ def fig_relief() -> dict:
             ax.plot(sp, b.sf_te[:, j] * UM, "--", label="long relief (30 µm, 40 %)")
             pk_a, pk_b = int(a.sf_te[:, j].argmax()), int(b.sf_te[:, j].argmax())
             lowm = sp < 500
-            out[base][str(mesh)] = {"peak_none": (float(sp[pk_a]), float(a.sf_te[pk_a, j] * UM)),
-                                    "peak_relief": (float(sp[pk_b]), float(b.sf_te[pk_b, j] * UM)),
-                                    "mean_ratio_below_500": float((b.sf_te[lowm, j] / a.sf_te[lowm, j]).mean())}
+            out[base][str(mesh)] = {
+                "peak_none": (float(sp[pk_a]), float(a.sf_te[pk_a, j] * UM)),
+                "peak_relief": (float(sp[pk_b]), float(b.sf_te[pk_b, j] * UM)),
+                "mean_ratio_below_500": float((b.sf_te[lowm, j] / a.sf_te[lowm, j]).mean()),
+            }
             ax.set(title=f"{base} {mesh}", xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]")
             ax.legend(fontsize=8)
             ax.grid(alpha=0.3)
@@ -260,12 +309,18 @@ def fig_pitch_spectrum() -> dict:
     keep = (orders > 0) & (orders <= 4 * 27 + 5)
     fig, ax = plt.subplots(figsize=(9, 4))
     ax.stem(orders[keep], amp[keep] * UM, markerfmt=" ", basefmt=" ")
-    ax.set(xlabel="order of the pinion rotation", ylabel="amplitude [µm]",
-           title="single_stage_spur_pitch_errors: quasi-static TE under load spectrum")
+    ax.set(
+        xlabel="order of the pinion rotation",
+        ylabel="amplitude [µm]",
+        title="single_stage_spur_pitch_errors: quasi-static TE under load spectrum",
+    )
     ax.grid(alpha=0.3)
     top = np.argsort(-amp * keep)[:8]
-    return {"base_period_revolutions": float(revs),
-            "top_orders": [(float(orders[i]), float(amp[i] * UM)) for i in top], "figure": _save(fig, "pitch-spectrum")}
+    return {
+        "base_period_revolutions": float(revs),
+        "top_orders": [(float(orders[i]), float(amp[i] * UM)) for i in top],
+        "figure": _save(fig, "pitch-spectrum"),
+    }
 
 
 def tables() -> dict:
@@ -279,8 +334,11 @@ def tables() -> dict:
     low = {}
     for name in ("single_stage_spur", "single_stage_helical", "type_a_spur", "type_b_spur"):
         row = {}
-        for label, opts in (("default", {}), ("n_f=1000", {"n_f": 1000}),
-                            ("n_f=1000, unfiltered", {"n_f": 1000, "energy_threshold": 0.0})):
+        for label, opts in (
+            ("default", {}),
+            ("n_f=1000", {"n_f": 1000}),
+            ("n_f=1000, unfiltered", {"n_f": 1000, "energy_threshold": 0.0}),
+        ):
             ds = gf.run(name, [0.01], **opts)
             d = np.fft.rfft(ds.dte.values[0], axis=-1)
             q = np.fft.rfft(ds.te_under_load.values, axis=-1)
@@ -295,9 +353,18 @@ def tables() -> dict:
     return out
 
 
-FIGURES = {"ritz": fig_ritz, "ism-newmark": fig_ism_newmark, "damping005": fig_damping, "filter": fig_filter,
-           "sampling": fig_sampling, "misalignment": fig_misalignment, "stiffness": fig_stiffness,
-           "relief": fig_relief, "pitch-spectrum": fig_pitch_spectrum, "tables": tables}
+FIGURES = {
+    "ritz": fig_ritz,
+    "ism-newmark": fig_ism_newmark,
+    "damping005": fig_damping,
+    "filter": fig_filter,
+    "sampling": fig_sampling,
+    "misalignment": fig_misalignment,
+    "stiffness": fig_stiffness,
+    "relief": fig_relief,
+    "pitch-spectrum": fig_pitch_spectrum,
+    "tables": tables,
+}
 
 
 def main(argv=None) -> dict:  # noqa: ANN001
