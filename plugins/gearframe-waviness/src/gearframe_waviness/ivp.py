@@ -13,7 +13,8 @@ is written in first-order form y = [δ, δ̇]::
 with Δk_s(t) and f(t) interpolated periodically between the problem's N
 samples — trigonometric (``interpolation="fourier"``: the unique band-limited
 periodic function through the samples, exact for excitations that hold no
-harmonic at or above N/2) or piecewise linear (``"linear"``). The integrator
+harmonic above N/2) or piecewise linear (``"linear"``, then integrated one
+sample interval at a time, where it is smooth). The integrator
 (any solve_ivp ``method``; the implicit ones get the exact Jacobian) runs one
 base period at a time from the mean static solution δ = K⁻¹ f̄, δ̇ = 0 (or from
 rest), and stops when the response at the N sample instants changes by less
@@ -84,7 +85,7 @@ class ScipyIVP(Solver):
             default=None,
             minimum=0.0,
             doc="absolute tolerance of solve_ivp in problem coordinates; default 1e-3 × rtol × the"
-            " largest mean static response (velocities scaled by 2π/T)",
+            " largest quasi-static response K⁻¹ f(t) (velocities scaled by 2π/T)",
         ),
         "interpolation": Param(
             kind="str",
@@ -102,10 +103,17 @@ class ScipyIVP(Solver):
             choices=("static", "rest"),
             doc="initial state: mean static solution K⁻¹ f̄ or δ = 0, both with δ̇ = 0",
         ),
+        "steady_state": Param(
+            kind="str",
+            default="transient",
+            choices=("transient", "shooting"),
+            doc="'transient': period after period until the change < tolerance; 'shooting': the"
+            " period map y(T) = Φ y(0) + β from 2n + 1 integrated periods, then y(0) = (I − Φ)⁻¹ β",
+        ),
         "max_step": Param(
             default=0.0,
             minimum=0.0,
-            doc="largest step in sample intervals T/N; 0: no limit (1 with linear interpolation)",
+            doc="largest step in sample intervals T/N; 0: no limit",
         ),
     }
 
@@ -143,7 +151,13 @@ class ScipyIVP(Solver):
             x0 = np.linalg.solve(p.stiffness, fbar)
         except np.linalg.LinAlgError:
             x0 = np.linalg.lstsq(p.stiffness, fbar, rcond=None)[0]
-        scale = max(float(np.abs(x0).max()), 1e-300)
+        try:  # size of the quasi-static response K⁻¹ f(t): sets atol and the shooting perturbations
+            xs = np.linalg.lstsq(p.stiffness, p.force, rcond=None)[0]
+            scale = float(np.abs(xs).max())
+        except np.linalg.LinAlgError:
+            scale = 0.0
+        if not (np.isfinite(scale) and scale > 0):
+            scale = 1.0
         y = np.concatenate([x0 if o["initial"] == "static" else np.zeros(n), np.zeros(n)])
         rtol = float(o["rtol"])
         if o["atol"] is not None:
@@ -151,7 +165,7 @@ class ScipyIVP(Solver):
         else:
             a = 1e-3 * rtol * scale
             atol = np.concatenate([np.full(n, a), np.full(n, a * 2 * np.pi / T)])
-        ms = float(o["max_step"]) or (1.0 if kind == "linear" else 0.0)
+        ms = float(o["max_step"])
         kw: dict[str, Any] = {"method": o["method"], "rtol": rtol, "atol": atol}
         if ms > 0:
             kw["max_step"] = ms * T / N
@@ -159,17 +173,39 @@ class ScipyIVP(Solver):
             kw["jac"] = jac
         t_eval = np.arange(N + 1) * (T / N)
         t_eval[-1] = T
+        info: dict[str, Any] = {"method": o["method"], "interpolation": kind, "steady_state": o["steady_state"],
+                                "diverged": False, "nfev": 0}
+
+        def period(y0: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+            """Integrate one period from y0: (state at the N + 1 instants or None on failure, y(T))."""
+            if kind == "linear":  # smooth between samples only: integrate interval by interval
+                Y = np.empty((2 * n, N + 1))
+                Y[:, 0] = y0
+                for j in range(N):
+                    sol = solve_ivp(rhs, (t_eval[j], t_eval[j + 1]), Y[:, j], **kw)
+                    info["nfev"] += int(sol.nfev)
+                    if sol.status != 0:
+                        info["message"] = sol.message
+                        return None, y0
+                    Y[:, j + 1] = sol.y[:, -1]
+                return Y, Y[:, -1].copy()
+            sol = solve_ivp(rhs, (0.0, T), y0, t_eval=t_eval, **kw)
+            info["nfev"] += int(sol.nfev)
+            if sol.status != 0 or sol.y.shape[1] != N + 1:
+                info["message"] = sol.message
+                return None, y0
+            return sol.y, sol.y[:, -1].copy()
+
+        if o["steady_state"] == "shooting":
+            h = np.concatenate([np.full(n, scale), np.full(n, scale * 2 * np.pi / T)])
+            return self._shooting(period, y, h, n, N, max(float(o["tolerance"]), 100 * rtol), info)
         residuals: list[float] = []
-        info: dict[str, Any] = {"method": o["method"], "interpolation": kind, "diverged": False, "nfev": 0}
         U_prev, first, converged, periods, U = None, None, False, 0, np.full((n, N), np.nan)
         for periods in range(1, o["max_periods"] + 1):  # noqa: B007
-            sol = solve_ivp(rhs, (0.0, T), y, t_eval=t_eval, **kw)
-            info["nfev"] += int(sol.nfev)
-            if sol.status != 0:
-                info["message"] = sol.message
+            Y, y = period(y)
+            if Y is None:
                 break
-            U = sol.y[:n, :N]
-            y = sol.y[:, -1].copy()
+            U = Y[:n, :N]
             big = float(np.abs(U).max())
             first = big if first is None else first
             if not np.isfinite(big) or big > _DIVERGENCE * max(first, scale, 1e-300):
@@ -186,3 +222,35 @@ class ScipyIVP(Solver):
         if not np.all(np.isfinite(U)):
             U = np.full((n, N), np.nan)
         return Solution(U.copy(), converged, periods, None, residuals, info)
+
+    @staticmethod
+    def _shooting(
+        period, y0: np.ndarray, h: np.ndarray, n: int, N: int, tol: float, info: dict[str, Any]
+    ) -> Solution:
+        """Periodic orbit of the linear period map (columns by perturbations h), then one period from it."""
+        m = 2 * n
+        _, yb = period(y0)
+        Phi = np.empty((m, m))
+        count = 1
+        for i in range(m):
+            e = y0.copy()
+            e[i] += h[i]
+            Y, yi = period(e)
+            count += 1
+            if Y is None:
+                return Solution(np.full((n, N), np.nan), False, count, None, [], info)
+            Phi[:, i] = (yi - yb) / h[i]
+        beta = yb - Phi @ y0
+        try:
+            ys = np.linalg.solve(np.eye(m) - Phi, beta)
+        except np.linalg.LinAlgError:
+            info["message"] = "I − Φ is singular (a Floquet multiplier equals 1)"
+            return Solution(np.full((n, N), np.nan), False, count, None, [], info)
+        Y, yT = period(ys)
+        count += 1
+        info["periods"] = count
+        info["monodromy_multipliers"] = np.linalg.eigvals(Phi)
+        if Y is None:
+            return Solution(np.full((n, N), np.nan), False, count, None, [], info)
+        r = float(np.abs(yT - ys).max() / max(float(np.abs(ys).max()), 1e-300))
+        return Solution(Y[:n, :N].copy(), bool(np.isfinite(r) and r < tol), count, None, [r], info)
