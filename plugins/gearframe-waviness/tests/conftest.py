@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import copy
 
-import pytest
-
 import gearframe as gf
+import pytest
 
 
 @pytest.fixture

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import copy
 
-import numpy as np
-
 import gearframe as gf
+import numpy as np
 
 
 def model_with(catalog: str, **deviation):

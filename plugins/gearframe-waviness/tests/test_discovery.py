@@ -5,6 +5,7 @@ from __future__ import annotations
 from importlib.metadata import version
 
 import gearframe as gf
+
 from gearframe_waviness import FlankWaviness, ScipyIVP
 
 

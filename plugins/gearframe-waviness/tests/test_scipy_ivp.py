@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
+import gearframe as gf
 import numpy as np
 import pytest
 from gfw_cases import ltp2
-
-import gearframe as gf
 
 
 def _rel(a, b):
@@ -21,8 +20,9 @@ def problem():
 @pytest.fixture(scope="module")
 def hill(problem):
     """ISM without filtering = Hill's harmonic balance on all N/2 − 1 harmonics (exact here)."""
-    sol = gf.solvers.get("ism").solve(problem, energy_threshold=0, tolerance=1e-13, n_f=1e3,
-                                      max_iterations=2000)
+    sol = gf.solvers.get("ism").solve(
+        problem, energy_threshold=0, tolerance=1e-13, n_f=1e3, max_iterations=2000
+    )
     assert sol.converged and sol.stable
     return sol.response
 
@@ -42,8 +42,9 @@ def test_shooting_agrees_with_ism(problem, hill):
     assert sol.converged and sol.iterations == 2 * problem.n_dof + 2  # y(T) of 0, 2n unit states, orbit
     assert _rel(sol.response, hill) < 1e-7
     fl = gf.solvers.floquet(problem)
-    np.testing.assert_allclose(np.sort(np.abs(sol.info["monodromy_multipliers"])),
-                               np.sort(np.abs(fl.multipliers)), rtol=1e-3)
+    np.testing.assert_allclose(
+        np.sort(np.abs(sol.info["monodromy_multipliers"])), np.sort(np.abs(fl.multipliers)), rtol=1e-3
+    )
 
 
 @pytest.mark.parametrize("method", ["RK45", "Radau"])
@@ -84,8 +85,9 @@ def test_interpolant_is_exact_at_samples_and_band_limited():
 def test_run_on_the_catalog_model():
     """gf.run(..., solver="scipy_ivp") on the spur model agrees with the unfiltered ISM."""
     m = gf.load("single_stage_spur")
-    ref = gf.run(m, [500.0], solver="ism", modes=6, energy_threshold=0, n_f=1e3, tolerance=1e-12,
-                 max_iterations=2000)
+    ref = gf.run(
+        m, [500.0], solver="ism", modes=6, energy_threshold=0, n_f=1e3, tolerance=1e-12, max_iterations=2000
+    )
     ds = gf.run(m, [500.0], solver="scipy_ivp", modes=6, steady_state="shooting")
     assert ds.converged.all() and ref.converged.all()
     assert ds.attrs["solver"] == "scipy_ivp"

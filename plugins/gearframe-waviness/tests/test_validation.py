@@ -4,17 +4,18 @@ from __future__ import annotations
 
 import math
 
+import gearframe as gf
 import numpy as np
 import pytest
 from gfw_cases import ltp2, model_with
-
-import gearframe as gf
 
 PATH = "meshes[0].deviations[0]"
 
 
 def test_quantities_are_converted_to_si():
-    m = gf.load(model_with("single_stage_spur", amplitude="1.5 um", profile_wavelength="8 mm", phase="90 deg"))
+    m = gf.load(
+        model_with("single_stage_spur", amplitude="1.5 um", profile_wavelength="8 mm", phase="90 deg")
+    )
     p = m.spec.meshes[0].deviations[0].params
     assert p["amplitude"] == pytest.approx(1.5e-6)
     assert p["profile_wavelength"] == pytest.approx(8e-3)
@@ -25,8 +26,14 @@ def test_quantities_are_converted_to_si():
 
 @pytest.mark.parametrize(
     "field, value",
-    [("amplitude", "1 s"), ("amplitude", "2 N"), ("profile_wavelength", "3 rad"), ("lead_wavelength", "1 kg"),
-     ("phase", "1 mm"), ("amplitude", "lots")],
+    [
+        ("amplitude", "1 s"),
+        ("amplitude", "2 N"),
+        ("profile_wavelength", "3 rad"),
+        ("lead_wavelength", "1 kg"),
+        ("phase", "1 mm"),
+        ("amplitude", "lots"),
+    ],
 )
 def test_wrong_dimension_names_the_field(field, value):
     dev = {"amplitude": "1 um", "profile_wavelength": "8 mm", field: value}
@@ -37,12 +44,14 @@ def test_wrong_dimension_names_the_field(field, value):
 
 @pytest.mark.parametrize(
     "dev, field",
-    [({"profile_wavelength": "8 mm"}, "amplitude"),  # required
-     ({"amplitude": "-1 um", "profile_wavelength": "8 mm"}, "amplitude"),  # minimum
-     ({"amplitude": "1 um"}, "profile_wavelength"),  # neither wavelength
-     ({"amplitude": "1 um", "profile_wavelength": "0 mm"}, "profile_wavelength"),
-     ({"amplitude": "1 um", "lead_wavelength": "8 mm", "member": "wheel"}, "member"),
-     ({"amplitude": "1 um", "lead_wavelength": "8 mm", "wavelength": "8 mm"}, "wavelength")],  # unknown key
+    [
+        ({"profile_wavelength": "8 mm"}, "amplitude"),  # required
+        ({"amplitude": "-1 um", "profile_wavelength": "8 mm"}, "amplitude"),  # minimum
+        ({"amplitude": "1 um"}, "profile_wavelength"),  # neither wavelength
+        ({"amplitude": "1 um", "profile_wavelength": "0 mm"}, "profile_wavelength"),
+        ({"amplitude": "1 um", "lead_wavelength": "8 mm", "member": "wheel"}, "member"),
+        ({"amplitude": "1 um", "lead_wavelength": "8 mm", "wavelength": "8 mm"}, "wavelength"),
+    ],  # unknown key
 )
 def test_invalid_parameters(dev, field):
     with pytest.raises(gf.InputError) as exc:

@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import math
 
+import gearframe as gf
 import numpy as np
 import pytest
 from gfw_cases import model_with
-
-import gearframe as gf
 
 AMP = 1e-6
 
@@ -44,11 +43,16 @@ def test_profile_waviness_is_a_pure_kinematic_error(catalog, member):
     np.testing.assert_allclose(qs.te_no_load.values[0], expected, rtol=0, atol=1e-15)
     assert np.abs(qs.deviation_force.values[0]).max() < 1e-6  # N: zero gaps everywhere
     reps = qs.angle.size // ref.angle.size
-    np.testing.assert_allclose(qs.te_under_load.values[0], np.tile(ref.te_under_load.values[0], reps),
-                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(
+        qs.te_under_load.values[0], np.tile(ref.te_under_load.values[0], reps), rtol=0, atol=1e-15
+    )
     # the base period covers a whole revolution of the member
     revs = qs.attrs["base_period_revolutions"]
-    ratio = 1.0 if member == "pinion" else float(rep.base_radius_gear.values[0] / rep.base_radius_pinion.values[0])
+    ratio = (
+        1.0
+        if member == "pinion"
+        else float(rep.base_radius_gear.values[0] / rep.base_radius_pinion.values[0])
+    )
     assert (revs / ratio) == pytest.approx(round(revs / ratio)) and revs >= ratio - 1e-12
 
 
@@ -58,18 +62,26 @@ def _largest_non_mesh(ds, speed_index: int, mesh_order: float):
     harmonic = np.abs(orders / mesh_order - np.round(orders / mesh_order)) < 1e-6  # includes order 0
     a = np.where(harmonic, 0.0, a)
     j = int(np.argmax(a))
+    assert a[j] > 0, "no component outside the mesh harmonics"
     return orders[j], a[j], orders[1] - orders[0]
 
 
 def test_ghost_order_in_the_dte_spectrum_pinion():
     """Profile 8 mm + lead 48 mm on the pinion of the 27/63 spur pair: ghost order 40 of the pinion."""
     lam_p, lam_l = 8e-3, 48e-3
-    raw = model_with("single_stage_spur", member="pinion", amplitude="1 um",
-                     profile_wavelength="8 mm", lead_wavelength="48 mm")
+    raw = model_with(
+        "single_stage_spur",
+        member="pinion",
+        amplitude="1 um",
+        profile_wavelength="8 mm",
+        lead_wavelength="48 mm",
+    )
     m = gf.load(raw)
     w = _predicted_waves(m, "pinion", lam_p)  # 2π · 50.74 mm / 8 mm = 39.85 → 40
     assert w == 40
-    ds = gf.run(raw, [10.0, 300.0], solver="ism")
+    # energy_threshold=0: the default 1 % energy filter of the ISM (§4.3) would drop this small
+    # component (≈ 0.2 µm against ≈ 9 µm at the mesh order, i.e. 0.05 % of the energy)
+    ds = gf.run(raw, [10.0, 300.0], solver="ism", energy_threshold=0)
     assert ds.converged.all()
     mesh_order = float(ds.mesh_order.values[0])
     assert mesh_order == pytest.approx(27)
@@ -87,12 +99,17 @@ def test_ghost_order_in_the_dte_spectrum_pinion():
 
 def test_ghost_order_in_the_dte_spectrum_gear():
     """The same wave on the 63-tooth wheel: w_g = 93 per wheel revolution = 93·27/63 = 39.86 driver orders."""
-    raw = model_with("single_stage_spur", member="gear", amplitude="1 um",
-                     profile_wavelength="8 mm", lead_wavelength="48 mm")
+    raw = model_with(
+        "single_stage_spur",
+        member="gear",
+        amplitude="1 um",
+        profile_wavelength="8 mm",
+        lead_wavelength="48 mm",
+    )
     m = gf.load(raw)
     wg = _predicted_waves(m, "gear", 8e-3)
     predicted = wg * 27 / 63
-    ds = gf.run(raw, [10.0], solver="ism")
+    ds = gf.run(raw, [10.0], solver="ism", energy_threshold=0)
     assert ds.attrs["base_period_revolutions"] == pytest.approx(7 / 3)
     order, _, bin_ = _largest_non_mesh(ds, 0, float(ds.mesh_order.values[0]))
     assert bin_ == pytest.approx(3 / 7)
@@ -117,6 +134,8 @@ def test_helpers_and_periods():
     dev = cls(**m.spec.meshes[0].deviations[0].params)
     assert dev.periods(pair) == ("pinion", "gear")
     assert dev.waves(pair, "pinion") == 40
-    assert dev.effective_wavelength(pair, "pinion") == pytest.approx(2 * math.pi * pair.base_radius_pinion / 40)
+    assert dev.effective_wavelength(pair, "pinion") == pytest.approx(
+        2 * math.pi * pair.base_radius_pinion / 40
+    )
     lead = cls(**cls.validate_parameters({"amplitude": 1e-6, "lead_wavelength": 0.01}))
     assert lead.periods(pair) == () and lead.waves(pair, "pinion") == 0

@@ -173,8 +173,13 @@ class ScipyIVP(Solver):
             kw["jac"] = jac
         t_eval = np.arange(N + 1) * (T / N)
         t_eval[-1] = T
-        info: dict[str, Any] = {"method": o["method"], "interpolation": kind, "steady_state": o["steady_state"],
-                                "diverged": False, "nfev": 0}
+        info: dict[str, Any] = {
+            "method": o["method"],
+            "interpolation": kind,
+            "steady_state": o["steady_state"],
+            "diverged": False,
+            "nfev": 0,
+        }
 
         def period(y0: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
             """Integrate one period from y0: (state at the N + 1 instants or None on failure, y(T))."""

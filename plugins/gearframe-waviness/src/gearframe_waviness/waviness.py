@@ -97,7 +97,9 @@ class FlankWaviness(DeviationModel):
             " around the base circle",
         ),
         "lead_wavelength": Param(unit="m", minimum=0.0, doc="wavelength along the face (z)"),
-        "phase": Param(unit="rad", default=0.0, doc="phase of the wave at the pitch point of tooth 0, mid-face"),
+        "phase": Param(
+            unit="rad", default=0.0, doc="phase of the wave at the pitch point of tooth 0, mid-face"
+        ),
     }
 
     @classmethod
