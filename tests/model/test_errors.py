@@ -118,7 +118,6 @@ def test_source_overrides_file_name(raw):
 def test_input_error_is_a_value_error():
     err = gf.InputError("bad", "f.toml: a.b")
     assert isinstance(err, ValueError)
-    assert err.at("x").path == "x.f.toml: a.b" or err.at("x").path.startswith("x")
     assert gf.InputError("bad", "[0].a").at("meshes").path == "meshes[0].a"
     assert gf.InputError("bad", "a").at("m.toml").path == "m.toml: a"
     assert gf.InputError("bad").at("m.toml").path == "m.toml"

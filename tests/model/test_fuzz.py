@@ -78,7 +78,8 @@ def mutated(draw):
             break
         path = draw(st.sampled_from(paths))
         parent = _get(data, path[:-1])
-        action = draw(st.sampled_from(["drop", "replace", "replace", "negate", "rename_ref", "add_key"]))
+        action = draw(st.sampled_from(["drop", "replace", "replace", "negate", "rename_ref", "swap_ref",
+                                       "add_key"]))
         key = path[-1]
         if action == "drop":
             del parent[key]
@@ -95,6 +96,9 @@ def mutated(draw):
         elif action == "rename_ref":
             v = parent[key]
             parent[key] = (v[:-1] if isinstance(v, str) and v else "x") + draw(st.text(max_size=2))
+        elif action == "swap_ref":  # another name or string of the model (gear for shaft, …)
+            strings = sorted({str(_get(data, q)) for q in paths if isinstance(_get(data, q), str)})
+            parent[key] = draw(st.sampled_from(strings))
         elif action == "add_key":
             target = parent if isinstance(parent, dict) else data
             target[draw(st.text(min_size=1, max_size=8))] = draw(values)
@@ -107,14 +111,24 @@ def test_mutated_dicts_raise_only_input_error(data):
     _load_ok_or_input_error(data)
 
 
+nested = st.recursive(scalars, lambda c: st.one_of(st.lists(c, max_size=3),
+                                                   st.dictionaries(st.text(max_size=8), c, max_size=4)),
+                      max_leaves=12)
+
+
 @SETTINGS
-@given(st.recursive(scalars, lambda c: st.one_of(st.lists(c, max_size=3),
-                                                  st.dictionaries(st.text(max_size=8), c, max_size=4)),
-                    max_leaves=12))
-def test_random_objects_raise_input_error(obj):
-    data = {"schema": "gearframe/1", "name": "x", "content": obj} if not isinstance(obj, dict) else obj
+@given(nested)
+def test_random_documents_raise_input_error(obj):
     with pytest.raises(gf.InputError):
-        gf.load(data)
+        gf.load(obj if isinstance(obj, dict) else {"document": obj})
+
+
+@SETTINGS
+@given(st.sampled_from(sorted(BASES["type_a_helical"])), nested)
+def test_random_section_replacement(section, obj):
+    data = copy.deepcopy(BASES["type_a_helical"])
+    data[section] = obj
+    _load_ok_or_input_error(data)
 
 
 TOML_BITS = st.sampled_from([
