@@ -15,7 +15,7 @@ import pint
 
 from .errors import InputError
 
-ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, force_ndarray_like=True)
 ureg.formatter.default_format = "~"
 pint.set_application_registry(ureg)
 Q_ = ureg.Quantity
