@@ -33,7 +33,7 @@ class ProblemBuilder:
     basis: np.ndarray  # (n, m) Φ
     mode_index: np.ndarray
     problem: ParametricProblem  # at unit driver speed (1 rad/s)
-    eccentric_force: np.ndarray | None  # (m, N) force per (rad/s)² of driver speed
+    inertial_force: np.ndarray | None  # (m, N) Φᵀ Ĥ_s per (rad/s)² of driver speed (eq. 11–13)
     dte_offset: np.ndarray  # (S,) V̂_ms·X̄o [m]
     period_revs: float  # base period in driver revolutions
 
@@ -43,8 +43,12 @@ class ProblemBuilder:
             raise InputError(f"speed must be > 0 rad/s, got {speed!r}", "speed")
         T = self.period_revs * 2 * math.pi / speed
         changes = {"period": T, "mesh_frequencies": self.problem.mesh_frequencies * speed}
-        if self.eccentric_force is not None:
-            changes["force"] = self.problem.force + speed**2 * self.eccentric_force
+        if self.inertial_force is not None:
+            extra = speed**2 * self.inertial_force
+            changes["force"] = self.problem.force + extra
+            if self.problem.contact is not None:
+                c = self.problem.contact
+                changes["contact"] = dataclasses.replace(c, structural_force=c.structural_force + extra)
         return dataclasses.replace(self.problem, **changes)
 
 
@@ -97,7 +101,7 @@ def builder(model, *, modes_count: int | None = None, reduced: bool = True, damp
     N = dk.shape[1]
     mesh_freq = np.array([me.order for me in system.meshes]) / (2 * np.pi)  # Hz per rad/s
     period_revs = float(exc.base_period)
-    ecc = _eccentric_force(system, exc, Phi)
+    ecc = _sum(_eccentric_force(system, exc, Phi), _kinematic_inertial_force(system, exc, ms.excitations, Phi))
     contact_model = None
     if contact:
         contact_model = ContactModel(
@@ -118,6 +122,65 @@ def builder(model, *, modes_count: int | None = None, reduced: bool = True, damp
     b = ProblemBuilder(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs)
     system._cache[key] = b
     return b
+
+
+def _sum(a, b):
+    if a is None:
+        return b
+    return a if b is None else a + b
+
+
+def downstream_rotation(system: System, mesh_index: int) -> np.ndarray:
+    """Rigid rotation (n,) of everything driven through mesh ``mesh_index``, per unit gear rotation."""
+    spec = system.model.spec
+    gears = {g.name: g for g in spec.gears}
+    me = system.meshes[mesh_index]
+    start = gears[me.gear].shaft
+    down, todo = set(), [start]
+    while todo:
+        sh = todo.pop()
+        if sh in down:
+            continue
+        down.add(sh)
+        todo.extend(gears[m.gear].shaft for m in spec.meshes if gears[m.pinion].shaft == sh)
+    ref = float(system.kin.speed_ratio[start])
+    r = np.zeros(system.n)
+    for i, (sh, comp) in enumerate(zip(system.dofs.shaft, system.dofs.component)):
+        base = sh.split(".")[0]
+        if comp == "rz" and base in down:
+            r[i] = float(system.kin.speed_ratio[base]) / ref
+    return r
+
+
+def _kinematic_inertial_force(system: System, exc, _exc, Phi: np.ndarray) -> np.ndarray | None:
+    """Inertial excitation of the rigid-body kinematics with deviations (eq. 1, 3, 13).
+
+    With Ω_in imposed, eq. 1 makes the driven side of mesh s turn by
+    δθ_g = −ε_s e_s(M*)/(Rb_gs cos β_bs) beyond the perfect kinematics; the
+    state of reference then accelerates, and −[M] r_s δθ̈_g (the I_o Ω̇ terms of
+    eq. 13, extended to every inertia driven through the mesh) loads the
+    structure. In the angle domain δθ̈ = Ω_in² d²δθ/dφ²: spectral second
+    derivative over the base period, limited to n_f = 10 times the highest
+    mesh order like the ISM filter. Returned per (rad/s)² of driver speed.
+    """
+    total = None
+    N = exc.angle.size
+    k = np.fft.rfftfreq(N, d=1.0 / N)  # harmonics of the base period
+    order = k / float(exc.base_period)  # per driver revolution = per rad of φ / (2π)·2π
+    fmax = 10 * max(me.order for me in system.meshes)
+    for s, (me, ex) in enumerate(zip(system.meshes, exc.meshes)):
+        e_star = ex.te_no_load
+        if not np.any(np.abs(e_star - e_star.mean()) > 1e-15):
+            continue
+        dtheta = -me.rotation_sign * e_star / (me.pair.base_radius_gear * np.cos(me.pair.base_helix_angle))
+        spec = np.fft.rfft(dtheta)
+        spec = np.where(order <= fmax, spec * -(order**2), 0.0)  # d²/dφ², φ in rad
+        acc = np.fft.irfft(spec, n=N)  # δθ̈ / Ω_in²
+        r = downstream_rotation(system, s)
+        h = -(system.mass @ r)[:, None] * acc[None, :]  # (n, N)
+        part = Phi.T @ h
+        total = part if total is None else total + part
+    return total
 
 
 def _eccentric_force(system: System, exc, Phi: np.ndarray) -> np.ndarray | None:

@@ -1,0 +1,46 @@
+"""Inertial excitation of the kinematics with deviations (eq. 1, 3, 13) against a closed form.
+
+Two rigid gears on stiff supports, constant mesh stiffness k, a pinion eccentricity
+that makes the no-load TE e*(t) a once-per-revolution sinusoid. Relative to the
+reference motion of eq. 1 (input speed imposed), the mesh deflection x obeys the
+classical transmission-error oscillator
+
+    m_eq ẍ + c ẋ + k x = m_eq ë*,    m_eq = 1/(Rb1²/J1 + Rb2²/J2),
+
+so the order-1 amplitude of the DTE is m_eq ω² |e*₁| / |k − m_eq ω² + i c ω| with
+c = 2 ζ sqrt(k m_eq) (modal damping of the mesh mode).
+"""
+
+import numpy as np
+import pytest
+
+import gearframe as gf
+
+from .conftest import two_gear_torsional
+
+
+@pytest.mark.parametrize("ratio", [0.5, 0.9, 1.3])
+def test_eccentricity_kinematic_te_oscillator(ratio):
+    k, J1, J2, rb1, rb2, zeta = 1e8, 0.01, 0.05, 0.05, 0.1, 0.05
+    raw = two_gear_torsional(k, J1, J2, rb1, rb2)
+    raw["meshes"][0]["deviations"] = [{"model": "eccentricity", "member": "pinion", "magnitude": "20 um",
+                                       "angle": "0 deg"}]
+    raw["damping"] = {"modal": zeta}
+    raw["operation"]["torque"] = "2000 N*m"  # keeps the teeth in contact (no separation)
+    raw["solver"] = {"modes": 12}
+    j_shaft = 7800 * np.pi * 0.1**4 / 32 * 1e-3  # stiff 1 mm shafts turn with their gears
+    J1e, J2e = J1 + j_shaft, J2 + j_shaft
+    m_eq = 1.0 / (rb1**2 / J1e + rb2**2 / J2e)
+    w_n = np.sqrt(k / m_eq)
+    speed = ratio * w_n  # once-per-revolution excitation: ω = Ω_pinion
+    qs = gf.quasi_static(raw)
+    e_star = qs.te_no_load.values[0]
+    n_rev = qs.attrs["base_period_revolutions"]
+    e1 = 2 * np.abs(np.fft.rfft(e_star)[int(round(n_rev))]) / e_star.size
+    assert e1 > 1e-6  # the eccentricity does move the no-load TE
+    ds = gf.run(raw, [speed], energy_threshold=0.0)
+    order1 = int(np.argmin(np.abs(ds.order.values - 1.0)))
+    got = np.abs(ds.dte_spectrum.values[0, 0, order1])
+    c = 2 * zeta * np.sqrt(k * m_eq)
+    expected = m_eq * speed**2 * e1 / np.abs(k - m_eq * speed**2 + 1j * c * speed)
+    assert got == pytest.approx(expected, rel=5e-3)
