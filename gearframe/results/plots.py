@@ -210,12 +210,12 @@ def compare_plot(cmp: xr.Dataset, labels: tuple[str, str] = ("a", "b"), *, width
 _RELATIVE_SCRIPT = re.compile(r'<script[^>]*\ssrc="(?!https?:|data:)[^"]*"[^>]*>\s*</script>')
 
 
-def save_html(obj: Any, path: str | os.PathLike, title: str = "gearframe") -> Path:
+def html_page(obj: Any, title: str = "gearframe") -> str:
     """A standalone HTML page of ``obj`` with bokeh's INLINE resources (works offline).
 
     Script tags that point at relative ``static/...`` paths (added by Panel's
     bokeh extensions, not needed by a static plot) are removed, so opening the
-    file makes no request at all.
+    page makes no request at all.
     """
     _hv()
     import holoviews as hv
@@ -223,10 +223,14 @@ def save_html(obj: Any, path: str | os.PathLike, title: str = "gearframe") -> Pa
     from bokeh.resources import INLINE
 
     state = hv.renderer("bokeh").get_plot(obj).state
-    html = _RELATIVE_SCRIPT.sub("", file_html(state, INLINE, title))
+    return _RELATIVE_SCRIPT.sub("", file_html(state, INLINE, title))
+
+
+def save_html(obj: Any, path: str | os.PathLike, title: str = "gearframe") -> Path:
+    """Write :func:`html_page` of ``obj`` to ``path``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(html, encoding="utf-8")
+    path.write_text(html_page(obj, title), encoding="utf-8")
     return path
 
 

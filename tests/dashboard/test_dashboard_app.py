@@ -85,14 +85,13 @@ def test_reference_is_kept_and_overlaid(ran):
 
 
 def test_downloads(ran, tmp_path):
-    import xarray as xr
+    from gearframe.results.store import load_results
 
     buf = ran.dataset_netcdf()
     p = tmp_path / "run.nc"
     p.write_bytes(buf.getvalue())
-    back = xr.open_dataset(p)
-    z = back.dte_spectrum_real.values + 1j * back.dte_spectrum_imag.values
-    np.testing.assert_allclose(z, ran.result.dte_spectrum.values)
+    back = load_results(p)  # joins the real/imaginary parts again
+    np.testing.assert_allclose(back.dte_spectrum.values, ran.result.dte_spectrum.values)
     html = ran.plots_html().getvalue()
     assert html.startswith("<!DOCTYPE html>") and "<script src=" not in html  # INLINE resources
 
