@@ -79,8 +79,8 @@ def _split_quantity(value: Any) -> tuple[float, str] | None:
             q = ureg.Quantity(value)
         except Exception:
             return None
-        mag = q.magnitude
-        if isinstance(mag, (int, float)):
+        mag = q.magnitude  # a 0-d array with the registry's force_ndarray_like
+        if np.ndim(mag) == 0 and np.isreal(mag):
             return float(mag), "" if q.dimensionless and not str(q.units) else f"{q.units:~}"
     return None
 
