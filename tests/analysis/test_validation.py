@@ -99,7 +99,9 @@ def test_helical_ism_vs_linear_and_contact_newmark():
     uses the structure vector of each cell V_s(M_i); ISM uses the averaged V_ms of
     eq. 8, whose bending-slope (φ, ψ) components depend on where the contact lines
     lie across the helical face — the paper attributes its own high-speed
-    discrepancy to exactly this averaging. Tolerance against contact Newmark: 10 %.
+    discrepancy to exactly this averaging. Tolerance against contact Newmark: 10 %
+    at these speeds; note the denser sweep of docs/figures.py reaches 15.9 % at
+    450 rad/s (reported in docs/validation.md).
     """
     speeds = [300.0, 600.0, 900.0, 1200.0, 1500.0]
     a = gf.run("single_stage_helical", speeds)
