@@ -31,6 +31,7 @@ import json
 import math
 import os
 import threading
+import warnings
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -388,6 +389,18 @@ def _open_zarr(path: str | os.PathLike) -> xr.Dataset:
     return xr.open_zarr(path, consolidated=False)
 
 
+def _consolidate(path: Path) -> None:
+    """Consolidate the store's metadata so that a plain ``xr.open_zarr`` opens it quickly and quietly."""
+    import zarr
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            zarr.consolidate_metadata(str(path))
+        except Exception:  # an optional speed-up: the store is complete without it
+            pass
+
+
 def store_status(path: str | os.PathLike) -> xr.DataArray:
     """The ``chunk_done(*params, speed_chunk)`` marker array of a sweep store (True = durable)."""
     return _open_zarr(path)[_MARKER].load()
@@ -591,6 +604,7 @@ def sweep(model, speed=None, over: Mapping[str, Sequence[Any]] | None = None, so
         path.parent.mkdir(parents=True, exist_ok=True)
         _init_store(path, plan)
     _run_store(plan, path, scheduler, progress)
+    _consolidate(path)
     ds = _open_zarr(path).drop_vars(_MARKER)
     ds.attrs.pop("gearframe_store", None)
     if compute:
