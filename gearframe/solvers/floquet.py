@@ -79,6 +79,36 @@ def state_matrices(
     return A, period / m, wc
 
 
+def _block_expm(A0: np.ndarray, dt: float, n: int) -> np.ndarray | None:
+    """exp(A0 dt) in closed form when A0 is made of one 2×2 block per mode (diagonal M, C, K).
+
+    For a 2×2 block B with t = tr B and s = sqrt(t²/4 − det B):
+    exp(B h) = e^{t h/2} [cosh(s h) I + sinh(s h)/s (B − t/2 I)]. Returns None when
+    A0 is not block-diagonal in that sense (then scipy's expm is used).
+    """
+    blocks = [A0[:n, :n], A0[:n, n:], A0[n:, :n], A0[n:, n:]]
+    if any(np.count_nonzero(b - np.diag(np.diag(b))) for b in blocks):
+        return None
+    a, b, c, d = (np.diag(x).astype(complex) for x in blocks)
+    t = a + d
+    det = a * d - b * c
+    sq = np.sqrt(t * t / 4 - det)
+    e = np.exp(t * dt / 2)
+    ch = np.cosh(sq * dt)
+    sh = np.where(np.abs(sq) * dt > 1e-12, np.sinh(sq * dt) / np.where(sq == 0, 1, sq), dt)
+    q11 = e * (ch + sh * (a - t / 2))
+    q12 = e * sh * b
+    q21 = e * sh * c
+    q22 = e * (ch + sh * (d - t / 2))
+    Q = np.zeros((2 * n, 2 * n))
+    idx = np.arange(n)
+    Q[idx, idx] = q11.real
+    Q[idx, n + idx] = q12.real
+    Q[n + idx, idx] = q21.real
+    Q[n + idx, n + idx] = q22.real
+    return Q
+
+
 def _strang_monodromy(A: np.ndarray, dt: float, n: int) -> np.ndarray:
     """Monodromy by Strang splitting A_j = A_0 + ΔA_j around the mean state matrix A_0.
 
@@ -89,7 +119,9 @@ def _strang_monodromy(A: np.ndarray, dt: float, n: int) -> np.ndarray:
     eigenvalues, one matrix exponential in all).
     """
     A0 = A.mean(axis=0)
-    Q = sla.expm(A0 * dt)
+    Q = _block_expm(A0, dt, n)
+    if Q is None:
+        Q = sla.expm(A0 * dt)
     X = (A[:, n:, :n] - A0[n:, :n]) * dt  # (m, n, n)
     F = np.broadcast_to(Q, A.shape).copy()
     F[:, n:, :] += X @ Q[:n, :]
@@ -126,11 +158,105 @@ def monodromy(problem: ParametricProblem, substeps: int = 1) -> np.ndarray:
     return _tree_product(sla.expm(A * dt))
 
 
-def floquet(problem: ParametricProblem, substeps: int = 1, method: str = "strang") -> FloquetResult:
+def coarse_stiffness_variation(problem: ParametricProblem, samples_per_mesh_period: int | None) -> np.ndarray:
+    """Δk_s(t) resampled (Fourier, periodic) to ``samples_per_mesh_period`` on the fastest mesh.
+
+    The stability of the homogeneous problem is governed by the low harmonics of
+    Δk (the principal and combination resonances at 2ω/k); the ISM keeps at most
+    n_f = 10 mesh harmonics anyway. 32 samples per mesh period resolve 16
+    harmonics, and cut the monodromy products by the same factor as the samples.
+    """
+    p = problem
+    dk = p.stiffness_variation
+    if not samples_per_mesh_period or p.mesh_frequencies is None or not np.all(np.isfinite(p.mesh_frequencies)):
+        return dk
+    periods = p.period * float(np.max(p.mesh_frequencies))  # fastest mesh periods in the base period
+    target = int(np.ceil(periods * samples_per_mesh_period))
+    if periods <= 0 or target >= dk.shape[1]:
+        return dk
+    from scipy.signal import resample
+
+    return resample(dk, target, axis=1)
+
+
+def floquet(problem: ParametricProblem, substeps: int = 1, method: str = "strang",
+            samples_per_mesh_period: int | None = None) -> FloquetResult:
     """Floquet multipliers of the homogeneous problem over one period, and stability.
 
     ``stable`` is True when max|μ| < 1 (asymptotic stability). A rigid-body mode
-    (multiplier 1) therefore counts as not stable.
+    (multiplier 1) therefore counts as not stable. The stiffness variation is first
+    resampled to ``samples_per_mesh_period`` (None: use the problem's samples).
     """
     p = problem
-    return floquet_samples(p.mass, p.damping, p.stiffness_samples(), p.period, substeps, method)
+    dk = coarse_stiffness_variation(p, samples_per_mesh_period)
+    Ks = p.stiffness[None] + np.einsum("sj,snm->jnm", dk, p.mesh_matrices)
+    return floquet_samples(p.mass, p.damping, Ks, p.period, substeps, method)
+
+
+def _rank_one_factors(G: np.ndarray, rtol: float = 1e-10) -> np.ndarray | None:
+    """g_s with G_s = g_s g_sᵀ for every mesh (the mesh matrices of eq. 22 are V Vᵀ), else None."""
+    out = []
+    for Gs in G:
+        w, v = np.linalg.eigh(0.5 * (Gs + Gs.T))
+        if w[-1] < 0 or (w.size > 1 and np.max(np.abs(w[:-1])) > rtol * max(abs(w[-1]), 1e-300)):
+            return None
+        out.append(v[:, -1] * np.sqrt(max(w[-1], 0.0)))
+    return np.array(out)
+
+
+def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[FloquetResult]:
+    """Floquet multipliers of problems that differ only in period (a sweep's speeds), batched.
+
+    Same Strang splitting as :func:`floquet` (around the constant part, exact
+    2×2 exponentials per mode), evaluated as one recurrence over the samples for
+    every speed at once and using G_s = g_s g_sᵀ: each step costs O(P n²)
+    instead of O(P n³). Falls back to :func:`floquet` per problem when M, C, K
+    are not diagonal, a G_s is not rank one, or ``substeps`` > 1.
+    """
+    if not problems:
+        return []
+    p0 = problems[0]
+    n = p0.n_dof
+    diag = all(np.count_nonzero(A - np.diag(np.diag(A))) == 0 for A in (p0.mass, p0.damping, p0.stiffness))
+    g = _rank_one_factors(p0.mesh_matrices) if diag and substeps == 1 else None
+    if g is None:
+        return [floquet(p, substeps) for p in problems]
+    m = np.diag(p0.mass)
+    c = np.diag(p0.damping)
+    k = np.diag(p0.stiffness)
+    wc = float(np.sqrt(max(abs(k.sum()), 1e-300) / m.sum()))
+    N = p0.n_samples
+    dk_mid = 0.5 * (p0.stiffness_variation + np.roll(p0.stiffness_variation, -1, axis=1))  # (S, N)
+    periods = np.array([p.period for p in problems])
+    dt = periods / N  # (P,)
+    # exact exponential of the constant part, per speed and mode: blocks [[0, wc], [-k/(m wc), -c/m]]
+    a = np.zeros_like(k)
+    b = np.full_like(k, wc)
+    cc = -k / (m * wc)
+    d = -c / m
+    t = (a + d).astype(complex)
+    sq = np.sqrt(t * t / 4 - (a * d - b * cc))
+    h = dt[:, None]
+    e = np.exp(t * h / 2)
+    ch = np.cosh(sq * h)
+    sh = np.where(np.abs(sq) * h > 1e-12, np.sinh(sq * h) / np.where(sq == 0, 1, sq), h)
+    q11 = (e * (ch + sh * (a - t / 2))).real[:, :, None]
+    q12 = (e * sh * b).real[:, :, None]
+    q21 = (e * sh * cc).real[:, :, None]
+    q22 = (e * (ch + sh * (d - t / 2))).real[:, :, None]
+    gm = g / m[None, :]  # rows scaled by M⁻¹
+    coef = -(dt[:, None, None] / wc) * dk_mid[None, :, :]  # (P, S, N)
+    P = len(problems)
+    top = np.broadcast_to(np.eye(n, 2 * n), (P, n, 2 * n)).copy()
+    bot = np.broadcast_to(np.eye(n, 2 * n, k=n), (P, n, 2 * n)).copy()
+    for j in range(N):
+        top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
+        proj = np.einsum("sn,pnk->psk", g, top)  # g_sᵀ · top
+        bot += np.einsum("ps,sn,psk->pnk", coef[:, :, j], gm, proj)
+    Z = np.concatenate([top, bot], axis=1)
+    out = []
+    for Zp in Z:
+        mu = np.linalg.eigvals(Zp)
+        rho = float(np.abs(mu).max())
+        out.append(FloquetResult(mu[np.argsort(-np.abs(mu))], rho, bool(rho < 1.0)))
+    return out

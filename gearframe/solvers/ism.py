@@ -42,7 +42,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..plugins.base import Param, Solution
-from .common import PeriodicSolver, check_problem, contact_info, stability
+from .common import PeriodicSolver, check_problem, contact_info
+from .floquet import floquet_batch
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
 from .spectral import ConvolutionProduct, FFTProduct, energy_filter, spectrum, synthesis, weights
@@ -181,6 +182,7 @@ class IterativeSpectralMethod(PeriodicSolver):
             diverged[idx[bad]] = True
             active[idx[done | bad]] = False
         out: list[Solution] = []
+        floquets = floquet_batch(problems, o["floquet_substeps"]) if o["stability"] else None
         for i, p in enumerate(problems):
             q = synthesis(D[i], N)
             resp = mf.to_problem(q)
@@ -194,9 +196,9 @@ class IterativeSpectralMethod(PeriodicSolver):
                 "spectrum": mf.to_problem(D[i]) if mf.transformed else D[i].copy(),
             }
             stable = None
-            if o["stability"]:
-                stable, fl = stability(p, o["floquet_substeps"])
-                info.update(fl)
+            if floquets is not None:
+                stable = floquets[i].stable
+                info.update(floquet_multipliers=floquets[i].multipliers, spectral_radius=floquets[i].spectral_radius)
                 info["instability"] = bool(not converged[i] and not stable)
             if not np.all(np.isfinite(resp)):
                 resp = np.full_like(resp, np.nan)
