@@ -46,6 +46,7 @@ class MeshExcitation:
     cell_vectors: np.ndarray = field(repr=False, default=None)  # (N, C, 12)
     cell_stiffness: np.ndarray = field(repr=False, default=None)  # (N, C) nominal k_si
     cell_gap: np.ndarray = field(repr=False, default=None)  # (N, C) δe_s
+    in_contact: np.ndarray = field(repr=False, default=None)  # (N, C) H(Δso), eq. 18
 
     @property
     def stiffness_variation(self) -> np.ndarray:
@@ -123,13 +124,13 @@ def compute_excitations(system, samples: int | None = None) -> Excitations:
         data.append((me, th, *_mesh_cells(me, th)))
     # nominal mean mesh terms (geometry only) for the supports of the other stages
     nominal = []
-    for me, _th, cells, V, k, _gap, _e in data:
+    for me, _th, _cells, V, k, _gap, _e in data:
         w = k.sum()
         v_nom = (V * k[..., None]).sum(axis=(0, 1)) / w if w > 0 else np.zeros(12)
         nominal.append((k.sum(axis=1).mean(), _expand(v_nom, me.dofs, n)))
     F0 = static_load(system)
     out = []
-    for s, (me, th, cells, V, k, gap, e_star) in enumerate(data):
+    for s, (me, th, _cells, V, k, gap, e_star) in enumerate(data):
         K = system.structural_stiffness.copy()
         for r, (km, v) in enumerate(nominal):
             if r != s:
@@ -153,7 +154,7 @@ def compute_excitations(system, samples: int | None = None) -> Excitations:
             max_deflection=np.where(ncells > 0, np.where(H, sol.deflection, -np.inf).max(axis=1), 0.0),
             average_vector=v_ms, mean_stiffness=km,
             contact_index=float(km / nominal_k.mean()) if nominal_k.mean() > 0 else 0.0,
-            pinion_angle=th, cell_vectors=V, cell_stiffness=k, cell_gap=gap,
+            pinion_angle=th, cell_vectors=V, cell_stiffness=k, cell_gap=gap, in_contact=H,
         ))
     periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
     exc = Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)

@@ -36,6 +36,8 @@ class ProblemBuilder:
     inertial_force: np.ndarray | None  # (m, N) Φᵀ Ĥ_s per (rad/s)² of driver speed (eq. 11–13)
     dte_offset: np.ndarray  # (S,) V̂_ms·X̄o [m]
     period_revs: float  # base period in driver revolutions
+    dte_vectors: np.ndarray  # (S, m) V̂_msᵀ Φ: DTE of each mesh = dte_offset + dte_vectors · δ
+    linearisation: str = "averaged"
 
     def at_speed(self, speed: float) -> ParametricProblem:
         """The problem at driver speed ``speed`` [rad/s] (> 0)."""
@@ -63,11 +65,22 @@ def _damping(spec, n_modes: int, override) -> np.ndarray:
 
 
 def builder(model, *, modes_count: int | None = None, reduced: bool = True, damping=None,
-            selection: str = "strain_energy", contact: bool = False) -> ProblemBuilder:
-    """Assemble, analyse and reduce once; cached per options on the system."""
+            selection: str = "strain_energy", contact: bool = False,
+            linearisation: str = "averaged") -> ProblemBuilder:
+    """Assemble, analyse and reduce once; cached per options on the system.
+
+    ``linearisation="averaged"`` is the paper's eq. 14–17: each mesh varies as
+    Δk_s(t) [G_s] with the averaged structure vector V_ms (eq. 8).
+    ``"cells"`` keeps the whole quasi-static cell stiffness Σ_i k_si H(Δso) V_i V_iᵀ
+    (eq. 10 with the contact set of eq. 18), so the time-varying rocking moments
+    at the gear centres are kept too; its fluctuation is written as a few
+    components a_r(t) [B_r] (a proper orthogonal decomposition, exact to 1e-9).
+    """
+    if linearisation not in ("averaged", "cells"):
+        raise InputError(f"linearisation must be 'averaged' or 'cells', got {linearisation!r}", "linearisation")
     system = assemble(model)
     key = ("builder", modes_count, reduced, None if damping is None else tuple(np.atleast_1d(damping)),
-           selection, contact)
+           selection, contact, linearisation)
     if key in system._cache:
         return system._cache[key]
     spec = system.model.spec
@@ -114,14 +127,55 @@ def builder(model, *, modes_count: int | None = None, reduced: bool = True, damp
             structural_force=np.repeat((Phi.T @ (ms.mesh_vectors.T @ (ms.mean_stiffness * (ms.mesh_vectors
                                          @ ms.static))))[:, None], N, axis=1),
         )
+    dte_vectors = VPhi
+    if linearisation == "cells":
+        G_phi, dk, force, mesh_freq = _cell_linearisation(system, ms, Phi, VPhi, mesh_freq)
+        dte_vectors = None
     prob = ParametricProblem(
         mass=mass, damping=damp, stiffness=stiff, mesh_matrices=G_phi, stiffness_variation=dk,
-        force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=VPhi,
+        force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=dte_vectors,
         contact=contact_model,
     )
-    b = ProblemBuilder(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs)
+    b = ProblemBuilder(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi,
+                       linearisation)
     system._cache[key] = b
     return b
+
+
+def _cell_linearisation(system: System, ms, Phi: np.ndarray, VPhi: np.ndarray, mesh_freq: np.ndarray):
+    """Mesh terms of the "cells" linearisation in modal coordinates (see :func:`builder`).
+
+    With K̄ = Kc + Σ k_ms V̂_ms V̂_msᵀ (whose modes Φ are the basis) and the cell
+    stiffness K_s(t) = Σ_i k_si H(Δso) V_i V_iᵀ, the equation is exactly
+    (K̄ + Σ_s ΔK_s(t)) X = Fo + Σ_s Σ_i k_si H δe_si V_i with ΔK_s = K_s − k_ms V̂ V̂ᵀ;
+    X = X̄o + Φδ gives the force Φᵀ Σ_s [Σ_i k H (δe_i − V_i·X̄o) V_i + k_ms (V̂·X̄o) V̂].
+    Each ΔK_s^φ(t) (N, m, m) is decomposed by an SVD into a_r(t) B_r.
+    """
+    exc = ms.excitations
+    N = exc.angle.size
+    m = Phi.shape[1]
+    mats, amps, freqs = [], [], []
+    force = np.zeros((m, N))
+    for s, (me, e) in enumerate(zip(system.meshes, exc.meshes)):
+        kH = e.cell_stiffness * e.in_contact  # (N, C)
+        V = e.cell_vectors  # (N, C, 12)
+        Vm = ms.mesh_vectors[s, me.dofs]  # V̂_ms on the pair's 12 dofs
+        # ΔK_s(t) on the pair's 12 dofs: a rank-≤78 family, decomposed where it is small
+        dK = (V * kH[..., None]).transpose(0, 2, 1) @ V - ms.mean_stiffness[s] * np.outer(Vm, Vm)
+        Ps = Phi[me.dofs]  # (12, m)
+        x0 = ms.static[me.dofs]
+        vx = V @ x0  # V_i·X̄o, (N, C)
+        force += Ps.T @ np.einsum("jc,jck->kj", kH * (e.cell_gap - vx), V)
+        force += ms.mean_stiffness[s] * (Vm @ x0) * VPhi[s][:, None]
+        A = dK.reshape(N, 144)
+        lam, vec = np.linalg.eigh(A.T @ A)  # POD through the 144×144 Gram matrix (N ≫ 144)
+        keep = lam > 1e-18 * max(lam[-1], 1e-300)  # singular values above 1e-9 of the largest
+        B = vec[:, keep].T.reshape(-1, 12, 12)
+        B = 0.5 * (B + B.transpose(0, 2, 1))
+        mats.append(np.einsum("km,rkl,ln->rmn", Ps, B, Ps))
+        amps.append((A @ vec[:, keep]).T)
+        freqs.append(np.full(int(keep.sum()), mesh_freq[s]))
+    return np.concatenate(mats), np.concatenate(amps), force, np.concatenate(freqs)
 
 
 def _sum(a, b):

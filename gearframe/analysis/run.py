@@ -13,7 +13,7 @@ from ..units import to_si_array, unit_attrs
 from .problem import builder
 
 #: options that are not solver options
-_BUILD_OPTS = ("modes", "reduced", "damping", "selection")
+_BUILD_OPTS = ("modes", "reduced", "damping", "selection", "linearisation")
 
 
 def speeds_array(speed: Any, model=None) -> np.ndarray:
@@ -36,7 +36,10 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     None takes the model's ``operation.speed``. ``solver``: a registered solver
     name (default: the model's ``[solver] name``). Options ``modes``, ``reduced``
     (False: every elastic mode, eq. 14), ``damping`` (modal factor(s)) and
-    ``selection`` shape the problem; all other options go to the solver.
+    ``selection`` shape the problem, and ``linearisation`` ("averaged": the paper's
+    Δk_s(t) V_ms V_msᵀ of eq. 14–17; "cells": the full quasi-static cell stiffness
+    Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments); all other options go
+    to the solver.
     """
     from .. import solvers as _solvers
 
@@ -50,7 +53,7 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     contact = name == "newmark" and solver_opts.get("contact", True)
     b = builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
                 damping=build.get("damping"), selection=build.get("selection", "strain_energy"),
-                contact=bool(contact))
+                contact=bool(contact), linearisation=build.get("linearisation", "averaged"))
     problems = [b.at_speed(float(s)) for s in speeds]
     sols = _solve_all(slv, problems, solver_opts, progress)
     ds = results_dataset(b, speeds, sols, name, solver_opts)
@@ -106,7 +109,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     ms = system._cache[("mean", None)]
     N = exc.angle.size
     delta = np.stack([s.response for s in sols])  # (P, m, N)
-    dte = b.dte_offset[None, :, None] + np.einsum("sm,pmn->psn", b.problem.dte_vectors, delta)
+    dte = b.dte_offset[None, :, None] + np.einsum("sm,pmn->psn", b.dte_vectors, delta)
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
     orders_all = np.arange(spec_full.shape[-1]) / b.period_revs
@@ -171,6 +174,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "solver": solver_name,
             "solver_options": repr(dict(sorted(options.items()))),
             "modes": int(b.basis.shape[1]),
+            "linearisation": b.linearisation,
             "base_period_revolutions": float(b.period_revs),
         },
     )

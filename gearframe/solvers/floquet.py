@@ -210,17 +210,17 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     Same Strang splitting as :func:`floquet` (around the constant part, exact
     2×2 exponentials per mode), evaluated as one recurrence over the samples for
     every speed at once and using G_s = g_s g_sᵀ: each step costs O(P n²)
-    instead of O(P n³). Falls back to :func:`floquet` per problem when M, C, K
-    are not diagonal, a G_s is not rank one, or ``substeps`` > 1.
+    instead of O(P n³) (dense G_s: O(P n³) but batched). Falls back to
+    :func:`floquet` per problem when M, C, K are not diagonal or ``substeps`` > 1.
     """
     if not problems:
         return []
     p0 = problems[0]
     n = p0.n_dof
     diag = all(np.count_nonzero(A - np.diag(np.diag(A))) == 0 for A in (p0.mass, p0.damping, p0.stiffness))
-    g = _rank_one_factors(p0.mesh_matrices) if diag and substeps == 1 else None
-    if g is None:
+    if not diag or substeps != 1:
         return [floquet(p, substeps) for p in problems]
+    g = _rank_one_factors(p0.mesh_matrices)
     m = np.diag(p0.mass)
     c = np.diag(p0.damping)
     k = np.diag(p0.stiffness)
@@ -244,15 +244,22 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     q12 = (e * sh * b).real[:, :, None]
     q21 = (e * sh * cc).real[:, :, None]
     q22 = (e * (ch + sh * (d - t / 2))).real[:, :, None]
-    gm = g / m[None, :]  # rows scaled by M⁻¹
-    coef = -(dt[:, None, None] / wc) * dk_mid[None, :, :]  # (P, S, N)
     P = len(problems)
     top = np.broadcast_to(np.eye(n, 2 * n), (P, n, 2 * n)).copy()
     bot = np.broadcast_to(np.eye(n, 2 * n, k=n), (P, n, 2 * n)).copy()
-    for j in range(N):
-        top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
-        proj = np.einsum("sn,pnk->psk", g, top)  # g_sᵀ · top
-        bot += np.einsum("ps,sn,psk->pnk", coef[:, :, j], gm, proj)
+    scale = -(dt / wc)[:, None, None]  # (P, 1, 1)
+    if g is not None:  # rank-one mesh matrices: O(P S n²) per step
+        gm = g / m[None, :]  # rows scaled by M⁻¹
+        coef = scale * dk_mid[None, :, :]  # (P, S, N)
+        for j in range(N):
+            top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
+            proj = np.einsum("sn,pnk->psk", g, top)  # g_sᵀ · top
+            bot += np.einsum("ps,sn,psk->pnk", coef[:, :, j], gm, proj)
+    else:  # general symmetric G_s: one dense n×n product per step and speed
+        GM = p0.mesh_matrices / m[None, :, None]
+        for j in range(N):
+            top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
+            bot += scale * (np.tensordot(dk_mid[:, j], GM, 1) @ top)
     Z = np.concatenate([top, bot], axis=1)
     out = []
     for Zp in Z:

@@ -121,13 +121,20 @@ class IterativeSpectralMethod(PeriodicSolver):
         product = (ConvolutionProduct if o["product"] == "convolution" else FFTProduct)(dK)
         w = weights(K)
 
+        G2 = mf.G.reshape(-1, mf.G.shape[-1]).astype(complex) if S else None
+
         def G_of(D: np.ndarray) -> np.ndarray:
             """The right-hand side of eq. (26) for iterates D (P', n, K+1)."""
             if S == 0:
                 return Tf_act * F_act
-            R = np.nonzero(np.any(D != 0, axis=(0, 1)))[0]
-            Y = np.einsum("sab,pbk->psak", mf.G, D)
-            Z = product(Y, R)
+            if isinstance(product, FFTProduct):
+                Z = product.apply(mf.G, D)
+            else:
+                R = np.nonzero(np.any(D != 0, axis=(0, 1)))[0]
+                Pn, nb, nk = D.shape
+                Dm = np.ascontiguousarray(D.transpose(1, 0, 2)).reshape(nb, Pn * nk)
+                Y = (G2 @ Dm).reshape(S, nb, Pn, nk).transpose(2, 0, 1, 3)  # (P, S, n, K+1): one gemm
+                Z = product(Y, R)
             return Tf_act * (F_act - Z)
 
         def filt(D: np.ndarray) -> np.ndarray:

@@ -129,3 +129,17 @@ class FFTProduct:
         y = sfft.irfft(Y * self.L, n=self.L, axis=-1)  # (..., S, n, L)
         z = np.einsum("sl,...snl->...nl", self.dk_t, y)
         return sfft.rfft(z, axis=-1)[..., : self.K + 1] / self.L
+
+    def apply(self, G: np.ndarray, D: np.ndarray) -> np.ndarray:
+        """Σ_s ΔK_s ⊗ (G_s D) for spectra D (P, n, K+1), with one inverse FFT per mode.
+
+        The inverse transform is linear, so G_s is applied to the time signal of D
+        (one gemm for all meshes and speeds) instead of transforming every G_s D.
+        """
+        S, a, b = G.shape
+        P = D.shape[0]
+        d = sfft.irfft(D * self.L, n=self.L, axis=-1)  # (P, b, L)
+        dm = np.ascontiguousarray(d.transpose(1, 0, 2)).reshape(b, P * self.L)
+        gd = (G.reshape(S * a, b) @ dm).reshape(S, a, P, self.L)
+        z = np.einsum("sl,saql->qal", self.dk_t, gd)  # (P, a, L)
+        return sfft.rfft(z, axis=-1)[..., : self.K + 1] / self.L

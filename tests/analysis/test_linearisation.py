@@ -1,0 +1,41 @@
+"""The "cells" linearisation against the time-step reference (beyond the paper's eq. 16-17).
+
+The paper linearises each mesh as Δk_s(t) V_ms V_msᵀ with the averaged structure
+vector of eq. 8, and attributes its own ISM/Newmark differences on helical gears to
+that average (§5.1). ``linearisation="cells"`` keeps the whole quasi-static cell
+stiffness Σ_i k_si H(Δso) V_i V_iᵀ (rocking moments included). Without contact loss,
+Newmark's normal-contact algorithm solves exactly that per-cell equation, so the two
+must then agree to the time-step error (≈ 1 % at 64 steps per mesh period).
+"""
+
+import numpy as np
+import pytest
+
+import gearframe as gf
+
+
+@pytest.mark.parametrize("name, speeds", [("single_stage_helical", [300.0, 450.0, 900.0]),
+                                          ("type_a_helical", [460.0])])
+def test_cells_linearisation_matches_newmark_contact(name, speeds):
+    nm = gf.run(name, speeds, solver="newmark")
+    assert not nm.contact_loss.values.any()  # the per-cell equation is then linear
+    cells = gf.run(name, speeds, linearisation="cells")
+    averaged = gf.run(name, speeds)
+    err_cells = np.abs(cells.sf_te / nm.sf_te - 1).max()
+    err_avg = np.abs(averaged.sf_te / nm.sf_te - 1).max()
+    assert float(err_cells) < 0.015
+    assert float(err_avg) > 2 * float(err_cells)  # the averaged structure vector is the approximation
+    assert cells.attrs["linearisation"] == "cells" and averaged.attrs["linearisation"] == "averaged"
+
+
+def test_cells_equals_averaged_for_spur_single_stage_to_a_few_percent():
+    """Spur teeth: the structure vector varies only through η (tilts); both linearisations are close."""
+    sp = [300.0, 700.0, 1200.0]
+    a = gf.run("single_stage_spur", sp)
+    c = gf.run("single_stage_spur", sp, linearisation="cells")
+    assert float(np.abs(c.sf_te / a.sf_te - 1).max()) < 0.06
+
+
+def test_unknown_linearisation_is_an_input_error():
+    with pytest.raises(gf.InputError, match="linearisation"):
+        gf.run("single_stage_spur", [300.0], linearisation="exact")
