@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import plugins
 from ..elements.bearing import bearing_matrices
 from ..elements.coupling import coupling_matrices
 from ..elements.disk import disk_mass_matrix
@@ -27,7 +28,6 @@ from ..geometry.involute import GearGeometry, circle_pair, pair_geometry
 from ..mesh.structure import MeshFrame, mesh_frame
 from ..model.load import Model
 from ..model.schema import ModelSpec
-from .. import plugins
 from .dofs import DofMap
 from .kinematics import Kinematics, kinematics
 
