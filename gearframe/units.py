@@ -8,6 +8,7 @@ carry ``units`` attrs that pint-xarray's ``.pint.quantify()`` understands.
 from __future__ import annotations
 
 import functools
+import re
 from typing import Any
 
 import numpy as np
@@ -24,9 +25,19 @@ Q_ = ureg.Quantity
 @functools.lru_cache(maxsize=4096)
 def _parse_string(text: str, unit: str | None) -> float:
     """Cached core of :func:`parse_quantity` for strings (pint parsing is slow)."""
-    q = ureg.Quantity(text.strip())
+    q = ureg.Quantity(_float_literals(text.strip()))
     target = ureg.Unit(unit) if unit else ureg.dimensionless
     return float(np.asarray(q.to(target).magnitude))
+
+
+_MAX_QUANTITY_CHARS = 200
+_NUMBER = re.compile(r"(?<![\w.])\d+(?:\.\d*)?(?:[eE][+-]?\d+)?(?![\w.])")
+
+
+def _float_literals(text: str) -> str:
+    """Write every number literal as a float, so that pint's evaluation of ``9**9**9`` overflows
+    (an error) instead of computing a huge integer (a hang)."""
+    return _NUMBER.sub(lambda m: repr(float(m.group())), text)
 
 
 def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
@@ -43,12 +54,14 @@ def parse_quantity(value: Any, unit: str | None, path: str = "") -> float:
             out = float(value)
         except OverflowError:
             raise InputError(f"value {value!r} is too large", path) from None
+    elif isinstance(value, str) and len(value) > _MAX_QUANTITY_CHARS:
+        raise InputError(f"quantity string too long ({len(value)} characters)", path)
     elif isinstance(value, str) and _cached_ok(value, unit):
         out = _parse_string(value, unit)
     else:
         if isinstance(value, str):
             try:
-                q = ureg.Quantity(value.strip())
+                q = ureg.Quantity(_float_literals(value.strip()))
             except Exception:
                 raise InputError(
                     f"cannot parse {value!r} as a quantity; expected something like '80 mm'", path

@@ -67,6 +67,9 @@ def test_parse_pint_quantity():
         (float("nan"), "m", "finite"),
         ("inf m", "m", "finite"),
         (10**400, "m", "too large"),
+        ("9**9**9 m", "m", "cannot parse"),  # no hang computing a huge integer
+        ("10**10**10 m", "m", "cannot parse"),
+        ("1" * 300 + " m", "m", "too long"),
         (gf.Q_(1, "s"), "m", "dimension"),
     ],
 )
