@@ -111,6 +111,8 @@ def to_si_array(value: Any, unit: str, path: str = "") -> np.ndarray:
             ) from None
     if isinstance(value, str):
         return np.atleast_1d(parse_quantity(value, unit, path))
+    if isinstance(value, (list, tuple)):  # may mix numbers, strings and quantities
+        return np.array([parse_quantity(v, unit, f"{path}[{i}]") for i, v in enumerate(value)], dtype=float)
     arr = np.atleast_1d(np.asarray(value, dtype=object))
     return np.array([parse_quantity(v, unit, f"{path}[{i}]") for i, v in enumerate(arr.ravel())])
 
