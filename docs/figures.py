@@ -107,12 +107,22 @@ def fig_ism_newmark() -> dict:
             ax.plot(sp_nm, nm.sf_te[:, j] * UM, "o", mfc="none", color=c, label=f"{mesh} Newmark (contact)")
             if loss.any():
                 ax.plot(sp_nm[loss], nm.sf_te[loss, j] * UM, "x", color="r", ms=8)
+        if "helical" in name:  # beyond the paper: the per-cell linearisation (validation.md §13)
+            cells = gf.run(name, sp, linearisation="cells")
+            cells_at = gf.run(name, sp_nm, linearisation="cells")
+            for j, mesh in enumerate(cells.mesh.values):
+                ax.plot(sp, cells.sf_te[:, j] * UM, "--", color=f"C{j}", lw=1,
+                        label=f"{mesh} ISM, linearisation='cells'")
+            err_c = np.abs(_rel(cells_at.sf_te, nm.sf_te))
+            row["max_diff_percent_cells_no_loss"] = float(err_c[~loss].max() * 100) if (~loss).any() else None
         if name == "single_stage_helical":
             lin = gf.run(name, sp_nm, solver="newmark", contact=False)
             ax.plot(sp_nm, lin.sf_te[:, 0] * UM, "+", color="k", label="Newmark linear (contact=False)")
             row["max_diff_percent_vs_linear"] = float(np.abs(_rel(ism_at.sf_te, lin.sf_te)).max() * 100)
         ax.set(
-            title=f"{name}  (max |Δ| {row['max_diff_percent_no_loss']:.1f} % w/o contact loss)",
+            title=f"{name}  (max |Δ| {row['max_diff_percent_no_loss']:.1f} % w/o contact loss"
+            + (f"; cells {row['max_diff_percent_cells_no_loss']:.1f} %)" if "max_diff_percent_cells_no_loss" in row
+               else ")"),
             xlabel="pinion speed [rad/s]",
             ylabel="SF(TE) [µm]",
         )

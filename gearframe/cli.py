@@ -176,6 +176,10 @@ def _save(ds: Any, out: str) -> None:
     print(f"saved {out}")
 
 
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:  # noqa: ANN001
+    return f"warning: {str(message).splitlines()[0] if str(message) else category.__name__}\n"
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="gearframe", description="Dynamics of single- and multi-stage geared systems.")
     p.add_argument("--version", action="store_true", help="print the version and exit")
@@ -238,9 +242,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
+    previous_format = warnings.formatwarning
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default")
+            # solver warnings (non-convergence, instability, separation) as one line each
+            warnings.formatwarning = _one_line_warning
             a = parser.parse_args(argv)
             if a.version:
                 from . import __version__
@@ -265,6 +272,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"internal error: {type(exc).__name__}: {exc} (set GEARFRAME_DEBUG=1 for a traceback)",
               file=sys.stderr)
         return 1
+    finally:
+        warnings.formatwarning = previous_format
 
 
 if __name__ == "__main__":  # pragma: no cover
