@@ -378,6 +378,18 @@ def _client(scheduler: Any):
                      "distributed.Client", "scheduler")
 
 
+def _release(client: Any, owned: bool) -> None:
+    """Close a client (and its LocalCluster) that this module started."""
+    if not owned:
+        return
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
+    if client in _clients:
+        _clients.remove(client)
+
+
 def _local_scheduler(scheduler: Any) -> str:
     if isinstance(scheduler, str) and scheduler in ("sync", "synchronous", "single-threaded"):
         return "sync"
@@ -524,13 +536,7 @@ def _run_store(plan: _Plan, path: Path, scheduler: Any, progress: bool) -> None:
     finally:
         if bar is not None:
             bar.close()
-        if owned:
-            cluster = getattr(client, "cluster", None)
-            client.close()
-            if cluster is not None:
-                cluster.close()
-            if client in _clients:
-                _clients.remove(client)
+        _release(client, owned)
 
 
 # --------------------------------------------------------------------------- public
@@ -591,13 +597,7 @@ def sweep(model, speed=None, over: Mapping[str, Sequence[Any]] | None = None, so
                 else:
                     ds = client.compute(ds).result()
             finally:
-                if owned:
-                    cluster = getattr(client, "cluster", None)
-                    client.close()
-                    if cluster is not None:
-                        cluster.close()
-                    if client in _clients:
-                        _clients.remove(client)
+                _release(client, owned)
         return ds
     path = Path(store)
     if not _check_store(path, plan, speed_chunk is not None):

@@ -57,6 +57,32 @@ def _linear_refine(x: np.ndarray, s: int) -> np.ndarray:
     return (1 - th) * x[j0] + th * x[(j0 + 1) % N]
 
 
+class _SteadyState:
+    """Period-to-period steady-state test: relative change below ``tolerance``; divergence
+    when the response grows by the factor _DIVERGENCE over the first period (or overflows)."""
+
+    def __init__(self, tolerance: float, residuals: list[float]) -> None:
+        self.tolerance, self.residuals = tolerance, residuals
+        self.previous: np.ndarray | None = None
+        self.first: float | None = None
+        self.converged = self.diverged = False
+
+    def done(self, U: np.ndarray) -> bool:
+        big = float(np.abs(U).max())
+        self.first = big if self.first is None else self.first
+        if not np.isfinite(big) or big > _DIVERGENCE * max(self.first, 1e-300):
+            self.diverged = True
+            return True
+        if self.previous is not None:
+            r = float(np.abs(U - self.previous).max() / max(big, 1e-300))
+            self.residuals.append(r)
+            if r < self.tolerance:
+                self.converged = True
+                return True
+        self.previous = U
+        return False
+
+
 class Newmark(PeriodicSolver):
     """Implicit average-acceleration Newmark integration to steady state, linear or with contact."""
 
@@ -98,21 +124,12 @@ class Newmark(PeriodicSolver):
             converged, periods = True, 1
         else:
             z = np.zeros(2 * n)
-            U_prev, first = None, None
+            watch = _SteadyState(o["tolerance"], residuals)
             for periods in range(1, o["max_periods"] + 1):  # noqa: B007
                 U, z = self._sweep(A, b, z)
-                big = np.abs(U).max()
-                first = big if first is None else first
-                if not np.isfinite(big) or big > _DIVERGENCE * max(first, 1e-300):
-                    diverged = True
+                if watch.done(U):
                     break
-                if U_prev is not None:
-                    r = float(np.abs(U - U_prev).max() / max(big, 1e-300))
-                    residuals.append(r)
-                    if r < o["tolerance"]:
-                        converged = True
-                        break
-                U_prev = U
+            converged, diverged = watch.converged, watch.diverged
         resp = U[:, ::s]
         info.update({"periods": periods, "diverged": diverged})
         stable = None
@@ -157,25 +174,16 @@ class Newmark(PeriodicSolver):
         fc, act = st.contact_force(0, u)
         guesses = st.full.copy()
         residuals: list[float] = []
-        converged, diverged, U_prev, first, periods = False, False, None, None, 0
+        watch, periods = _SteadyState(o["tolerance"], residuals), 0
         for periods in range(1, o["max_periods"] + 1):  # noqa: B007
             U = np.empty((n, m))
             for j in range(m):
                 U[:, j] = u
                 u, v, fc, act = st.step(j, u, v, fc, guesses[(j + 1) % m])
                 guesses[(j + 1) % m] = act
-            big = np.abs(U).max()
-            first = big if first is None else first
-            if not np.isfinite(big) or big > _DIVERGENCE * max(first, 1e-300):
-                diverged = True
+            if watch.done(U):
                 break
-            if U_prev is not None:
-                r = float(np.abs(U - U_prev).max() / max(big, 1e-300))
-                residuals.append(r)
-                if r < o["tolerance"]:
-                    converged = True
-                    break
-            U_prev = U
+        converged, diverged = watch.converged, watch.diverged
         resp = U[:, ::s]
         info: dict[str, Any] = {"path": "contact", "dt": dt, "periods": periods, "diverged": diverged,
                                 "active_set_failures": st.failures}
