@@ -43,8 +43,9 @@ pinion that is the driver: w).
 Because all the points in contact share u, a *profile-only* waviness is a
 pure kinematic error: the no-load TE e*(θ) = amplitude cos β_b sin(w θ + φ)
 carries order w, but the gaps δe = e* − e are zero, so in gearframe's
-formulation (paper eq. 1-4: e* enters the rigid-body kinematics) it neither
-loads the teeth nor appears in the dynamic TE. What the mesh *feels* is the
+formulation (paper eq. 1-4: e* enters the rigid-body kinematics) it does not
+load the teeth quasi-statically; dynamically it acts only through the inertia
+of the driven side that the reference motion accelerates (∝ Ω², eq. 13). What the mesh *feels* is the
 part of the deviation that varies over the instantaneous contact area: with a
 lead component (k_l ≠ 0, an oblique wave as left by generating grinding),
 e varies across the face and the stiffness-weighted mean of e over the
