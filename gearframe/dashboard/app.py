@@ -107,6 +107,8 @@ class Explorer(pn.viewable.Viewer):
     file = param.String(default=None, allow_None=True, doc="model file to preload (path)")
 
     solver = param.Selector(default="ism", objects=["ism", "newmark"])
+    linearisation = param.Selector(default="averaged", objects=["averaged", "cells"],
+                                   doc="ISM mesh model: the paper's averaged V_ms, or the full cell stiffness")
     speed_range = param.Range(default=(50.0, 1600.0), bounds=(1.0, 6000.0), doc="driver speed range [rad/s]")
     speed_count = param.Integer(default=24, bounds=(1, 500), doc="number of speeds")
     modes = param.Integer(default=25, bounds=(1, 300), doc="retained modes (pseudo-modal reduction)")
@@ -301,7 +303,8 @@ class Explorer(pn.viewable.Viewer):
             self.error = str(exc)
             return None
         speeds = self.speeds
-        opts = {"solver": self.solver, "modes": int(self.modes), "damping": float(self.damping)}
+        opts = {"solver": self.solver, "modes": int(self.modes), "damping": float(self.damping),
+                "linearisation": self.linearisation}
         self.error = ""
         self.running = True
         self.progress = 0
@@ -623,6 +626,7 @@ class Explorer(pn.viewable.Viewer):
         w = pn.widgets
         return pn.Column(
             w.RadioButtonGroup.from_param(self.param.solver, name="Solver"),
+            w.RadioButtonGroup.from_param(self.param.linearisation, name="Mesh linearisation (ISM)"),
             w.RangeSlider.from_param(self.param.speed_range, name="Speed range [rad/s]", step=10),
             w.IntInput.from_param(self.param.speed_count, name="Speeds", css_classes=["gf-speeds"]),
             w.IntInput.from_param(self.param.modes, name="Modes"),

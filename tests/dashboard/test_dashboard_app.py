@@ -149,3 +149,10 @@ def test_order_labels():
     names = plots.order_labels([0, 1, 27, 54, 26, 28.0, 3.5], {"stage1": 27.0}, {"input": 1.0, "output": 27 / 63})
     assert names[:6] == ["mean", "1×input", "1×f_stage1", "2×f_stage1", "1×f_stage1−1×input", "1×f_stage1+1×input"]
     assert names[6] == ""
+
+
+def test_linearisation_choice_reaches_the_run():
+    a = Explorer(system="single_stage_helical", speed_count=2, modes=8, linearisation="cells")
+    ds = a.run(blocking=True)
+    assert ds.attrs["linearisation"] == "cells"
+    assert np.all(np.isfinite(ds.sf_te.values)) and np.all(ds.sf_te.values > 0)
