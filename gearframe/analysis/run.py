@@ -125,6 +125,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     with np.errstate(divide="ignore", invalid="ignore"):
         dyn_factor = np.max(force, axis=-1) / static_force[None, :]
     te_qs = np.array([e.te_under_load for e in exc.meshes])
+    e_star = np.array([e.te_no_load for e in exc.meshes])  # e_s(M*), the kinematic (no-load) TE
     dmin = np.array([e.min_deflection for e in exc.meshes])
     dmax = np.array([e.max_deflection for e in exc.meshes])
     # tooth separation (§5.1): cell deflections follow the dynamic increment of the DTE
@@ -156,7 +157,10 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "stability_known": (("speed",), np.array([s.stable is not None for s in sols])),
             "contact_loss": (("speed", "mesh"), partial, {"long_name": "partial or total loss of contact"}),
             "total_contact_loss": (("speed", "mesh"), total, {"long_name": "all cells out of contact"}),
+            "te_total": (("speed", "mesh", "angle"), dte - e_star[None],
+                         unit_attrs("m", "total TE: mesh deflection minus the kinematic TE e_s(M*) (eq. 1-4)")),
             "te_under_load": (("mesh", "angle"), te_qs, unit_attrs("m", "quasi-static TE under load")),
+            "te_no_load": (("mesh", "angle"), e_star, unit_attrs("m", "kinematic (no-load) TE e_s(M*), eq. 2")),
             "static_mesh_force": (("mesh",), static_force, unit_attrs("N")),
         },
         coords={

@@ -44,3 +44,25 @@ def test_eccentricity_kinematic_te_oscillator(ratio):
     c = 2 * zeta * np.sqrt(k * m_eq)
     expected = m_eq * speed**2 * e1 / np.abs(k - m_eq * speed**2 + 1j * c * speed)
     assert got == pytest.approx(expected, rel=5e-3)
+
+
+def test_total_te_shows_the_kinematic_error_at_low_speed():
+    """Quasi-statically an eccentricity is a pure kinematic error: the teeth see no extra load
+    (the DTE has no order-1 line) while the total TE carries it at full amplitude."""
+    raw = two_gear_torsional()
+    raw["meshes"][0]["deviations"] = [{"model": "eccentricity", "member": "pinion", "magnitude": "20 um",
+                                       "angle": "0 deg"}]
+    raw["operation"]["torque"] = "2000 N*m"
+    raw["solver"] = {"modes": 12}
+    ds = gf.run(raw, [1.0], energy_threshold=0.0)
+    e_star = ds.te_no_load.values[0]
+    n_rev = ds.attrs["base_period_revolutions"]
+    k1 = int(round(n_rev))
+    e1 = np.abs(np.fft.rfft(e_star)[k1]) * 2 / e_star.size
+    order1 = int(np.argmin(np.abs(ds.order.values - 1.0)))
+    dte1 = np.abs(ds.dte_spectrum.values[0, 0, order1])
+    tot = ds.te_total.values[0, 0]
+    tot1 = np.abs(np.fft.rfft(tot)[k1]) * 2 / tot.size
+    assert e1 > 1e-6
+    assert dte1 < 1e-4 * e1  # inertial term ∝ Ω²: negligible at 1 rad/s
+    assert tot1 == pytest.approx(e1, rel=1e-3)
