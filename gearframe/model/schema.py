@@ -169,6 +169,18 @@ class Gear(NodeRef):
     def has_flanks(self) -> bool:
         return self.normal_module is not None
 
+    @property
+    def reference_diameter(self) -> float:
+        """Reference (pitch) diameter [m]: z m_n / cos β, else the given pitch diameter,
+        else the base diameter / cos α_n."""
+        import math
+
+        if self.normal_module is not None:
+            return self.teeth * self.normal_module / math.cos(self.helix_angle)
+        if self.pitch_diameter:
+            return self.pitch_diameter
+        return self.base_diameter / math.cos(self.normal_pressure_angle)
+
 
 class PluginConfig(Strict):
     """``{ model = "<plugin name>", … }``; parameters are validated by the plugin."""

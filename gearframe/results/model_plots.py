@@ -45,11 +45,7 @@ def _backend() -> None:
 
 def pitch_radius(gear: Any) -> float:
     """Reference (pitch) radius of a model-file gear [m]."""
-    if gear.normal_module is not None:
-        return gear.teeth * gear.normal_module / (2.0 * math.cos(gear.helix_angle))
-    if gear.pitch_diameter is not None:
-        return gear.pitch_diameter / 2.0
-    return gear.base_diameter / (2.0 * math.cos(gear.normal_pressure_angle))
+    return gear.reference_diameter / 2.0
 
 
 def model_tables(model: Any) -> dict[str, pd.DataFrame]:

@@ -119,14 +119,6 @@ def _pair(gp: Any, gg: Any, geo: dict, m: Any) -> Any:
     )
 
 
-def _body_diameter(g: Any, gm: GearGeometry | None) -> float:
-    if gm is not None:
-        return 2 * gm.reference_radius
-    if g.pitch_diameter:
-        return g.pitch_diameter
-    return g.base_diameter / __import__("math").cos(g.normal_pressure_angle)
-
-
 def assemble(model: Model | Any) -> System:
     """Assemble the time-invariant part of eq. 14 for ``model`` (cached on the model)."""
     from ..model import load
@@ -251,12 +243,11 @@ def assemble(model: Model | Any) -> System:
     gear_inertia = {}
     for g in spec.gears:
         mat = spec.materials[next(s for s in spec.shafts if s.name == g.shaft).material]
-        gm = geo[g.name]
         if g.mass is not None and g.polar_inertia is not None:
             mass, ip = g.mass, g.polar_inertia
             idia = g.diametral_inertia if g.diametral_inertia is not None else ip / 2.0
         else:
-            d = _body_diameter(g, gm)
+            d = g.reference_diameter
             b = g.face_width if g.face_width else 0.1 * d
             if g.bore_diameter >= d:
                 raise InputError(f"bore diameter {g.bore_diameter:g} m exceeds the gear body diameter {d:g} m",
