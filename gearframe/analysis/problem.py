@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import InputError
 from ..solvers.problem import ContactModel, ParametricProblem
 from ..system.assemble import System, assemble
-from ..system.mean import mean_system
+from ..system.mean import MeanSystem, mean_system
 from ..system.modal import modes, select_modes
 
 
@@ -37,6 +37,7 @@ class ProblemBuilder:
     dte_offset: np.ndarray  # (S,) V̂_ms·X̄o [m]
     period_revs: float  # base period in driver revolutions
     dte_vectors: np.ndarray  # (S, m) V̂_msᵀ Φ: DTE of each mesh = dte_offset + dte_vectors · δ
+    mean: MeanSystem  # the time-averaged system and its quasi-static excitations
     linearisation: str = "averaged"
 
     def at_speed(self, speed: float) -> ParametricProblem:
@@ -114,7 +115,7 @@ def builder(model, *, modes_count: int | None = None, reduced: bool = True, damp
     N = dk.shape[1]
     mesh_freq = np.array([me.order for me in system.meshes]) / (2 * np.pi)  # Hz per rad/s
     period_revs = float(exc.base_period)
-    ecc = _sum(_eccentric_force(system, exc, Phi), _kinematic_inertial_force(system, exc, ms.excitations, Phi))
+    ecc = _sum(_eccentric_force(system, exc, Phi), _kinematic_inertial_force(system, exc, Phi))
     contact_model = None
     if contact:
         contact_model = ContactModel(
@@ -136,7 +137,7 @@ def builder(model, *, modes_count: int | None = None, reduced: bool = True, damp
         force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=dte_vectors,
         contact=contact_model,
     )
-    b = ProblemBuilder(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi,
+    b = ProblemBuilder(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi, ms,
                        linearisation)
     system._cache[key] = b
     return b
@@ -206,7 +207,7 @@ def downstream_rotation(system: System, mesh_index: int) -> np.ndarray:
     return r
 
 
-def _kinematic_inertial_force(system: System, exc, _exc, Phi: np.ndarray) -> np.ndarray | None:
+def _kinematic_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarray | None:
     """Inertial excitation of the rigid-body kinematics with deviations (eq. 1, 3, 13).
 
     With Ω_in imposed, eq. 1 makes the driven side of mesh s turn by

@@ -105,8 +105,8 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     from .. import __version__
 
     system = b.system
-    exc = system._cache[("excitations", None)]
-    ms = system._cache[("mean", None)]
+    ms = b.mean
+    exc = ms.excitations
     N = exc.angle.size
     delta = np.stack([s.response for s in sols])  # (P, m, N)
     dte = b.dte_offset[None, :, None] + np.einsum("sm,pmn->psn", b.dte_vectors, delta)
