@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import gearframe as gf  # noqa: E402
+from gearframe.results.postprocess import quasi_static_deviation  # noqa: E402
 
 IMG = Path(__file__).resolve().parent / "img"
 UM = 1e6
@@ -350,14 +351,7 @@ def tables() -> dict:
             ("n_f=1000, unfiltered", {"n_f": 1000, "energy_threshold": 0.0}),
         ):
             ds = gf.run(name, [0.01], **opts)
-            d = np.fft.rfft(ds.dte.values[0], axis=-1)
-            q = np.fft.rfft(ds.te_under_load.values, axis=-1)
-            errs = []
-            for s in range(d.shape[0]):
-                k = int(round(ds.mesh_order.values[s] * ds.attrs["base_period_revolutions"]))
-                idx = [k * h for h in range(1, 6)]
-                errs.append(float(np.abs(d[s, idx] - q[s, idx]).max() / np.abs(q[s, k]) * 100))
-            row[label] = errs
+            row[label] = [float(e * 100) for e in quasi_static_deviation(ds)]
         low[name] = row
     out["low_speed_percent"] = low
     return out

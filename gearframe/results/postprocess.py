@@ -18,7 +18,7 @@ from ..errors import InputError
 from ..units import to_si_array, unit_attrs
 
 __all__ = ["select_speed", "order_spectrum", "frequency_spectrum", "waterfall", "dominant_order", "campbell",
-           "find_critical_speeds", "compare"]
+           "find_critical_speeds", "compare", "quasi_static_deviation"]
 
 
 def _speed_value(speed: Any) -> float:
@@ -247,3 +247,20 @@ def compare(a: xr.Dataset | xr.DataArray, b: xr.Dataset | xr.DataArray, variable
     })
     out.attrs["variable"] = variable
     return out
+
+
+def quasi_static_deviation(ds: xr.Dataset, speed_index: int = 0, harmonics: int = 5) -> np.ndarray:
+    """Per mesh: max |DTE_h − TE_h| over mesh harmonics h = 1..``harmonics``, relative to |TE_1|.
+
+    DTE from the run at ``speed_index``, TE the quasi-static ``te_under_load``
+    (§3.3): at low speed the linearised dynamics must tend to the contact
+    analysis, so this measures the linearisation and filter error [-].
+    """
+    d = np.fft.rfft(ds.dte.values[speed_index], axis=-1)
+    q = np.fft.rfft(ds.te_under_load.values, axis=-1)
+    out = []
+    for s in range(d.shape[0]):
+        k = int(round(ds.mesh_order.values[s] * ds.attrs["base_period_revolutions"]))
+        idx = [k * h for h in range(1, harmonics + 1)]
+        out.append(np.abs(d[s, idx] - q[s, idx]).max() / np.abs(q[s, k]))
+    return np.array(out)

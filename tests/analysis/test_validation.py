@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import gearframe as gf
+from gearframe.results.postprocess import quasi_static_deviation
 
 pytestmark = pytest.mark.filterwarnings("ignore")
 
@@ -29,15 +30,7 @@ def _rel(a, b) -> np.ndarray:
 
 
 def _harmonic_error(ds) -> np.ndarray:
-    """Per mesh: max |DTE_h − TE_h| over mesh harmonics h = 1..5, relative to |TE_1|."""
-    d = np.fft.rfft(ds.dte.values[0], axis=-1)
-    q = np.fft.rfft(ds.te_under_load.values, axis=-1)
-    out = []
-    for s in range(d.shape[0]):
-        k = int(round(ds.mesh_order.values[s] * ds.attrs["base_period_revolutions"]))
-        idx = [k * h for h in range(1, 6)]
-        out.append(np.abs(d[s, idx] - q[s, idx]).max() / np.abs(q[s, k]))
-    return np.array(out)
+    return quasi_static_deviation(ds)
 
 
 # ---------------------------------------------------------------- Figure 9
