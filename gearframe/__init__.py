@@ -12,14 +12,14 @@ from importlib.metadata import PackageNotFoundError, version
 
 from . import plugins
 from .errors import InputError, SolverError
-from .units import Q_, ureg
+from .units import Q_, dequantify, quantify, ureg
 
 try:
     __version__ = version("gearframe")
 except PackageNotFoundError:  # pragma: no cover
     __version__ = "0+unknown"
 
-__all__ = ["InputError", "SolverError", "Q_", "ureg", "plugins", "solvers", "load", "mesh_report", "modal",
+__all__ = ["InputError", "SolverError", "Q_", "ureg", "quantify", "dequantify", "plugins", "solvers", "load", "mesh_report", "modal",
            "quasi_static", "run", "sweep", "ParametricProblem", "Model", "__version__"]
 
 

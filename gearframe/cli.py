@@ -15,6 +15,10 @@ from typing import Any
 
 from .errors import InputError
 
+FILE_HELP = "a model file (TOML or JSON) or the name of a catalog system, e.g. single_stage_spur"
+SOLVER_HELP = "solver plugin (default: the model's [solver] name, else 'ism'); see `gearframe plugins`"
+MODES_HELP = "number of retained pseudo-modes (default: the model's [solver] modes)"
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, exit 2
@@ -154,19 +158,40 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
 
 
 def _cmd_dashboard(a: argparse.Namespace) -> int:
+    import signal
     import subprocess
-    from pathlib import Path
 
-    app = Path(__file__).resolve().parents[1] / "dashboards" / "explorer.py"
-    if not app.exists():
-        raise InputError(f"dashboard app not found at {app}", "gearframe dashboard")
-    cmd = [sys.executable, "-m", "panel", "serve", str(app), "--address", a.address, "--port", str(a.port),
+    from .dashboard.serve import SCRIPT
+
+    if a.file:
+        from .model import load
+
+        load(a.file)  # a bad file fails here, in one line, not in the server log
+    if not 0 < a.port < 65536:
+        raise InputError(f"port must be in 1..65535, got {a.port}", "gearframe dashboard --port")
+    cmd = [sys.executable, "-m", "panel", "serve", str(SCRIPT), "--address", a.address, "--port", str(a.port),
            "--allow-websocket-origin", f"{a.address}:{a.port}"]
     if a.file:
         cmd += ["--args", a.file]
     if a.show:
         cmd.append("--show")
-    return subprocess.call(cmd)
+    server = subprocess.Popen(cmd)
+
+    def forward(signum: int, frame: Any) -> None:  # SIGINT/SIGTERM reach the server; we exit with it
+        server.send_signal(signum)
+
+    previous = {sig: signal.signal(sig, forward) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        while True:
+            try:
+                return server.wait()
+            except KeyboardInterrupt:  # pragma: no cover - the handler above normally takes SIGINT
+                server.send_signal(signal.SIGINT)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        if server.poll() is None:  # pragma: no cover
+            server.terminate()
 
 
 def _save(ds: Any, out: str) -> None:
@@ -186,7 +211,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
 
     s = sub.add_parser("validate", help="validate a model file")
-    s.add_argument("file")
+    s.add_argument("file", help=FILE_HELP)
     s.set_defaults(func=_cmd_validate)
 
     s = sub.add_parser("schema", help="print the JSON Schema of model files")
@@ -197,45 +222,46 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_plugins)
 
     s = sub.add_parser("info", help="shafts, nodes, dofs, gears and meshes of a model")
-    s.add_argument("file")
+    s.add_argument("file", help=FILE_HELP)
     s.set_defaults(func=_cmd_info)
 
     s = sub.add_parser("modes", help="modes of the time-averaged system, with strain energy per mesh")
-    s.add_argument("file")
-    s.add_argument("--n-modes", type=int, default=30)
+    s.add_argument("file", help=FILE_HELP)
+    s.add_argument("--n-modes", type=int, default=30, help="number of modes to compute (default 30)")
     s.add_argument("--threshold", type=float, default=0.0, help="only modes with a mesh share above this (0-1)")
     s.add_argument("--out", help="save the dataset (.nc or .zarr)")
     s.set_defaults(func=_cmd_modes)
 
     s = sub.add_parser("quasi-static", help="quasi-static contact analysis over the base period")
-    s.add_argument("file")
+    s.add_argument("file", help=FILE_HELP)
     s.add_argument("--out", help="save the dataset (.nc or .zarr)")
     s.set_defaults(func=_cmd_quasi_static)
 
     s = sub.add_parser("run", help="periodic response at one or more speeds")
-    s.add_argument("file")
+    s.add_argument("file", help=FILE_HELP)
     s.add_argument("--speed", help="START:STOP:NUM or A,B,C in rad/s (units allowed, e.g. '3000 rpm')")
-    s.add_argument("--solver", default=None)
-    s.add_argument("--modes", type=int, default=None)
-    s.add_argument("--out")
+    s.add_argument("--solver", default=None, help=SOLVER_HELP)
+    s.add_argument("--modes", type=int, default=None, help=MODES_HELP)
+    s.add_argument("--out", help="save the dataset (.nc or .zarr)")
     s.set_defaults(func=_cmd_run)
 
     s = sub.add_parser("sweep", help="speed sweep to a zarr store, with plots and a summary")
-    s.add_argument("file")
+    s.add_argument("file", help=FILE_HELP)
     s.add_argument("--speed", help="START:STOP:NUM in rad/s (default: the model's operation.speed)")
-    s.add_argument("--out", default="results.zarr")
-    s.add_argument("--solver", default=None)
-    s.add_argument("--modes", type=int, default=None)
+    s.add_argument("--out", default="results.zarr",
+                   help="the zarr store (default results.zarr); a rerun resumes it and skips finished chunks")
+    s.add_argument("--solver", default=None, help=SOLVER_HELP)
+    s.add_argument("--modes", type=int, default=None, help=MODES_HELP)
     s.add_argument("--scheduler", default=None, help="'threads' (default), 'distributed' or a scheduler address")
     s.add_argument("--plots", default=None, help="folder for SF(TE) plots (default: next to --out)")
-    s.add_argument("--no-progress", action="store_true")
+    s.add_argument("--no-progress", action="store_true", help="do not show the progress bar")
     s.set_defaults(func=_cmd_sweep)
 
     s = sub.add_parser("dashboard", help="serve the Panel explorer on localhost")
-    s.add_argument("file", nargs="?")
-    s.add_argument("--address", default="localhost")
-    s.add_argument("--port", type=int, default=5006)
-    s.add_argument("--show", action="store_true")
+    s.add_argument("file", nargs="?", help="model file or catalog name to open first (optional)")
+    s.add_argument("--address", default="localhost", help="address to bind (default localhost)")
+    s.add_argument("--port", type=int, default=5006, help="port to serve on (default 5006)")
+    s.add_argument("--show", action="store_true", help="open the page in a web browser")
     s.set_defaults(func=_cmd_dashboard)
     return p
 

@@ -16,9 +16,15 @@ import pint
 
 from .errors import InputError
 
-ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, force_ndarray_like=True)
+# gearframe's own registry. It is *not* made pint's application registry: replacing that on
+# import would change the behaviour of every other pint user loaded later (ROSS, say).
+# pint-xarray is given this registry explicitly (:func:`quantify`).
+_OPTIONS = {"autoconvert_offset_to_baseunit": True, "force_ndarray_like": True}
+try:  # pint caches its parsed definitions on disk: ~15x faster start (the CLI's rerun budget is 2 s)
+    ureg = pint.UnitRegistry(**_OPTIONS, cache_folder=":auto:")
+except Exception:  # pragma: no cover - an unwritable cache folder: parse the definitions as usual
+    ureg = pint.UnitRegistry(**_OPTIONS)
 ureg.formatter.default_format = "~"
-pint.set_application_registry(ureg)
 Q_ = ureg.Quantity
 
 

@@ -18,7 +18,9 @@ from tests.model.cases import BASE_TEXT, CASES, FILE
 ROOT = Path(__file__).resolve().parents[1]
 CATALOG = ROOT / "catalog"
 CATALOG_FILES = sorted(CATALOG.glob("*.toml"))
-EXE = shutil.which("gearframe")
+# the console script of the interpreter running the tests (the venv's), else the one on PATH
+_BESIDE = Path(sys.executable).with_name("gearframe")
+EXE = str(_BESIDE) if _BESIDE.is_file() else shutil.which("gearframe")
 
 
 def _write(tmp_path, text, name=FILE):
@@ -292,3 +294,85 @@ def test_script_schema_and_python_m():
     r2 = subprocess.run([sys.executable, "-m", "gearframe.cli", "schema"], capture_output=True, text=True,
                         timeout=300)
     assert r2.returncode == 0 and json.loads(r2.stdout) == json.loads(r.stdout)
+
+
+# --- help text, catalog names, dashboard process ------------------------------------------------------
+
+
+def test_every_argument_and_option_has_help():
+    import argparse
+
+    from gearframe.cli import build_parser
+
+    parser = build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    assert {"validate", "schema", "plugins", "info", "modes", "quasi-static", "run", "sweep", "dashboard"} <= set(
+        sub.choices)
+    missing = []
+    for name, cmd in sub.choices.items():
+        helps = {c.dest: c.help for c in sub._choices_actions}
+        if not helps.get(name):
+            missing.append(name)
+        for action in cmd._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            if not action.help:
+                missing.append(f"{name} {'/'.join(action.option_strings) or action.dest}")
+    assert not missing, missing
+
+
+@pytest.mark.parametrize("command", [["validate"], ["info"], ["quasi-static"], ["modes", "--n-modes", "8"]])
+def test_catalog_name_wherever_a_file_is_expected(command, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # nothing named like the catalog system here
+    assert main([command[0], "single_stage_spur", *command[1:]]) == 0, capsys.readouterr().err
+
+
+def _processes_with(fragment: str) -> list[int]:
+    pids = []
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit():
+            try:
+                cmd = (proc / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+            except OSError:
+                continue
+            if fragment in cmd and "panel" in cmd:
+                pids.append(int(proc.name))
+    return pids
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(EXE is None or not Path("/proc").is_dir(), reason="console script or /proc missing")
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
+def test_dashboard_forwards_signals_to_its_server(signame):
+    import signal
+    import socket
+    import time
+    import urllib.request
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    cli = subprocess.Popen([EXE, "dashboard", "--address", "127.0.0.1", "--port", str(port)],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            try:
+                urllib.request.urlopen(f"http://127.0.0.1:{port}/explorer", timeout=30).read(100)
+                break
+            except OSError:
+                assert cli.poll() is None, "gearframe dashboard exited early"
+                time.sleep(0.5)
+        else:
+            pytest.fail("the dashboard did not answer within 120 s")
+        servers = _processes_with(f"--port {port}")
+        assert servers, "no panel serve child found"
+        cli.send_signal(getattr(signal, signame))
+        cli.wait(timeout=60)
+        deadline = time.time() + 30
+        while _processes_with(f"--port {port}") and time.time() < deadline:
+            time.sleep(0.2)
+        assert not _processes_with(f"--port {port}"), "panel serve still running after the CLI exited"
+    finally:
+        if cli.poll() is None:
+            cli.kill()

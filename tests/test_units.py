@@ -13,7 +13,6 @@ from gearframe.units import dequantify, parse_quantity, quantify, to_si_array, u
 
 def test_single_registry():
     assert gf.Q_ is gf.ureg.Quantity
-    assert pint.get_application_registry().get() is gf.ureg or pint.get_application_registry() is gf.ureg
     q = gf.Q_("80 mm")
     assert q._REGISTRY is gf.ureg
     from gearframe import units
@@ -134,3 +133,28 @@ def test_plain_pint_xarray_accessor_understands_attrs():
     ds = xr.Dataset({"te": (("angle",), [1e-6, 2e-6], unit_attrs("m"))})
     q = ds.pint.quantify(unit_registry=gf.ureg)
     assert str(q["te"].pint.to("um").pint.units) in ("µm", "um", "micrometer")
+
+
+def test_import_leaves_pint_application_registry_alone():
+    """``import gearframe`` must not replace pint's application registry (issue 11): another pint
+    user loaded afterwards (ROSS, say) keeps working with quantities of its own registry."""
+    import subprocess
+    import sys
+
+    code = (
+        "import pint\n"
+        "before = pint.get_application_registry().get()\n"
+        "import gearframe as gf\n"
+        "after = pint.get_application_registry().get()\n"
+        "assert after is before, 'application registry replaced'\n"
+        "assert gf.ureg is not before\n"
+        "# a second library's code doing arithmetic with application-registry quantities\n"
+        "Q = pint.get_application_registry().Quantity\n"
+        "k = Q(4e8, 'N/m') * Q(2.0, 'mm')\n"
+        "assert abs(k.to('kN').magnitude - 800.0) < 1e-9\n"
+        "assert isinstance(Q([1.0, 2.0], 'm').magnitude[0], float)\n"
+        "print('ok')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok"

@@ -97,7 +97,9 @@ def load_topography(
         try:
             import xarray as xr
 
-            with xr.open_dataset(path) as ds:
+            from ..results.store import NETCDF_ENGINE
+
+            with xr.open_dataset(path, engine=NETCDF_ENGINE) as ds:
                 names = [n for n in ds.data_vars if ds[n].ndim == 2]
                 if not names:
                     raise InputError("no 2-D data variable in the NetCDF file", path)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import importlib.resources
 import json
 import os
 import re
@@ -331,11 +332,13 @@ def json_schema() -> dict[str, Any]:
     return schema
 
 
-CATALOG_DIR = Path(__file__).resolve().parents[2] / "catalog"
+#: the reference model files, shipped inside the package (``gearframe/catalog``; the repository's
+#: top-level ``catalog`` links there), so that catalog names work from an installed wheel
+CATALOG_DIR = Path(str(importlib.resources.files("gearframe") / "catalog"))
 
 
 def catalog_names() -> list[str]:
-    """Names of the reference model files shipped in ``catalog/``."""
+    """Names of the reference model files shipped with gearframe (``gearframe/catalog``)."""
     if not CATALOG_DIR.is_dir():
         return []
     return sorted(p.stem for p in CATALOG_DIR.glob("*.toml"))

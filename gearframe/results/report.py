@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 from pathlib import Path
 from typing import Any
@@ -70,6 +72,15 @@ def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "resul
         from ..errors import InputError
 
         raise InputError(f"the sweep store must be a .zarr path, got {str(out)!r}", "--out")
+    folder = Path(plots) if plots is not None else out.parent
+    request = _request_key(model, speeds, solver, modes, energy_threshold)
+    done = _finished_report(out, request, folder)
+    if done is not None:  # a rerun on a complete store: nothing to compute, nothing to redraw
+        if print_summary:
+            print(f"sweep stored in {out} (complete: every chunk done, nothing recomputed)")
+            print(done["summary"])
+            print(f"plots: {done['plots'][0]}  {done['plots'][1]}")
+        return xr.open_zarr(out, consolidated=False)
     opts = {} if modes is None else {"modes": modes}
     ds = sweep(model, speeds, solver=solver, store=out, scheduler=scheduler, progress=progress, **opts)
     ds = ds.load()
@@ -78,12 +89,58 @@ def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "resul
         cb = pp.campbell(api.modal(model), ds, energy_threshold=energy_threshold)
     except Exception:  # pragma: no cover - the summary stays useful without the modal hint
         cb = None
-    folder = Path(plots) if plots is not None else out.parent
     fig = pl.critical_speeds_plot(ds, peaks)
     html = pl.save_html(fig, folder / "sf_te.html", title=f"SF(TE) — {model.name}")
     png = pl.save_png(fig, folder / "sf_te.png")
+    summary = critical_speed_summary(ds, peaks, cb)
+    _remember_report(out, request, summary, (html, png))
     if print_summary:
         print(f"sweep stored in {out}")
-        print(critical_speed_summary(ds, peaks, cb))
+        print(summary)
         print(f"plots: {html}  {png}")
     return ds
+
+
+_SUMMARY_ATTR = "gearframe_report"
+
+
+def _request_key(model: Any, speeds: Any, solver: str | None, modes: int | None, energy_threshold: float) -> str:
+    """A fingerprint of what ``sweep_report`` was asked for (model content, speeds, options)."""
+    from ..units import to_si_array
+
+    sp = None if speeds is None else [float(f"{v:.12g}") for v in to_si_array(speeds, "rad/s", "speed")]
+    text = json.dumps([model.content_hash, sp, solver, modes, float(energy_threshold)])
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _finished_report(out: Path, request: str, folder: Path) -> dict | None:
+    """The saved summary of ``out`` if it answers ``request``, every chunk is done and the plots
+    are where they were written (else None: run the sweep, which resumes what is missing)."""
+    import zarr
+
+    if not (out / "zarr.json").is_file():
+        return None
+    try:
+        group = zarr.open_group(str(out), mode="r")
+        saved = json.loads(group.attrs.get(_SUMMARY_ATTR, "null") or "null")
+        complete = bool(np.all(group["chunk_done"][...]))
+    except Exception:  # anything odd: let the sweep look at the store properly
+        return None
+    if not saved or saved.get("request") != request or not complete:
+        return None
+    if [str(folder / "sf_te.html"), str(folder / "sf_te.png")] != saved["plots"]:
+        return None
+    if not all(Path(p).is_file() for p in saved["plots"]):
+        return None
+    return saved
+
+
+def _remember_report(out: Path, request: str, summary: str, plots: tuple[Any, Any]) -> None:
+    """Keep the summary in the store's attrs so that a rerun on the complete store can print it."""
+    import zarr
+
+    record = {"request": request, "summary": summary, "plots": [str(p) for p in plots]}
+    try:
+        zarr.open_group(str(out), mode="r+").attrs[_SUMMARY_ATTR] = json.dumps(record)
+    except Exception:  # pragma: no cover - an optional speed-up of reruns
+        pass

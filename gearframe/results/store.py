@@ -4,8 +4,8 @@ netCDF has no complex type, so :func:`save` writes every complex variable
 ``x`` (e.g. ``dte_spectrum``) as two float variables ``x__real`` and
 ``x__imag`` tagged with ``gearframe_complex = "x"``; :func:`load_results`
 puts them back together. This keeps the file plain netCDF-4 (readable by
-``ncdump``, netCDF4-python, MATLAB…), unlike h5netcdf's ``invalid_netcdf``
-mode. Attributes that netCDF cannot hold (booleans, None, mappings) are
+``ncdump``, netCDF4-python, MATLAB…; h5netcdf writes it, without its ``invalid_netcdf``
+mode). Attributes that netCDF cannot hold (booleans, None, mappings) are
 written as ints or JSON strings. zarr stores complex numbers natively.
 """
 
@@ -23,6 +23,9 @@ import xarray as xr
 from ..errors import InputError
 
 __all__ = ["save", "load_results"]
+
+#: the one netCDF engine gearframe writes and reads with (declared: h5netcdf + h5py)
+NETCDF_ENGINE = "h5netcdf"
 
 _TAG = "gearframe_complex"
 _MARKER = "chunk_done"
@@ -116,7 +119,7 @@ def save(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     if kind == "nc":
-        _split_complex(ds).to_netcdf(path, engine="netcdf4")
+        _split_complex(ds).to_netcdf(path, engine=NETCDF_ENGINE)
         return path
     out = ds.copy()
     for name in out.variables:
@@ -139,7 +142,7 @@ def load_results(path: str | os.PathLike, *, lazy: bool = True) -> xr.Dataset:
     if not Path(path).exists():
         raise InputError(f"no such results file: {path}", str(path))
     if kind == "nc":
-        ds = xr.load_dataset(path, engine="netcdf4")
+        ds = xr.load_dataset(path, engine=NETCDF_ENGINE)
         return _join_complex(ds)
     ds = xr.open_zarr(path, consolidated=False)
     if _MARKER in ds:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import copy
 
 import numpy as np
-import pint_xarray  # noqa: F401
 import pytest
 import xarray as xr
 
@@ -66,10 +65,7 @@ def test_units_everywhere_and_quantify(base):
             assert "units" in var.attrs, name
     assert ds["operation.torque"].attrs["units"] in ("N * m", "m * N", "N·m")
     np.testing.assert_allclose(ds["operation.torque"].values, [1000.0, 1800.0])
-    # pint-xarray needs force_ndarray_like on the application registry; importing pint_xarray
-    # before gearframe leaves gearframe's registry without it, so set it up explicitly
-    pint_xarray.setup_registry(gf.ureg)
-    q = ds.pint.quantify()  # the default (application = gearframe) registry parses every units attr
+    q = gf.units.quantify(ds)  # gearframe's registry (not pint's application one) parses every units attr
     assert q["sf_te"].pint.units == gf.ureg.m
     assert q["frequency"].pint.units == gf.ureg.Hz
     assert q["speed"].pint.units == gf.ureg("rad/s").units

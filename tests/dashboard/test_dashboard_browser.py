@@ -51,18 +51,18 @@ def server():
     log = open(Path(os.environ.get("TMPDIR", "/tmp")) / f"gearframe-dashboard-{port}.log", "w+")  # noqa: SIM115
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}/explorer"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 150  # a loaded 2-core machine: the first page build can take a while
     try:
         while True:
             if proc.poll() is not None:
                 log.seek(0)
                 pytest.fail(f"panel serve exited with {proc.returncode}:\n{log.read()[-3000:]}")
             try:
-                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=5):  # noqa: S310
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=60):  # noqa: S310
                     break
             except Exception:
                 if time.monotonic() > deadline:
-                    pytest.fail("panel serve did not answer within 60 s")
+                    pytest.fail("panel serve did not answer within 150 s")
                 time.sleep(0.25)
         yield url
     finally:
