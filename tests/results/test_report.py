@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from gearframe.cli import main
 from gearframe.results.store import load_results
@@ -29,3 +30,33 @@ def test_cli_sweep_catalog_name(tmp_path, capsys):
     rc = main(["sweep", "type_a_spur", "--speed", "100:1600:24", "--out", str(out), "--no-progress"])
     assert rc == 2
     assert "another store path" in capsys.readouterr().err
+
+
+def test_rerun_on_complete_store_prints_saved_summary_without_sweeping(tmp_path, capsys, monkeypatch):
+    import gearframe.analysis.sweep as sweep_module
+
+    out = tmp_path / "a" / "s.zarr"
+    plots = tmp_path / "figs"
+    argv = ["sweep", "single_stage_spur", "--speed", "100:1600:8", "--out", str(out), "--plots", str(plots),
+            "--no-progress"]
+    assert main(argv) == 0
+    first = capsys.readouterr().out
+    assert (plots / "sf_te.html").is_file() and (plots / "sf_te.png").is_file()
+    assert not (out.parent / "sf_te.html").exists()  # --plots, not beside the store
+
+    def no_sweep(*a, **k):
+        raise AssertionError("a complete store must not be swept again")
+
+    monkeypatch.setattr(sweep_module, "sweep", no_sweep)
+    assert main(argv) == 0
+    second = capsys.readouterr().out
+    assert "complete" in second.splitlines()[0]
+    assert second.splitlines()[1:] == first.splitlines()[1:]
+    # other speeds, or a missing plot, go through the sweep again (which resumes or refuses)
+    monkeypatch.setenv("GEARFRAME_DEBUG", "1")  # let the AssertionError through main()
+    (plots / "sf_te.png").unlink()
+    with pytest.raises(AssertionError, match="must not be swept"):
+        main(argv)
+    (plots / "sf_te.png").write_bytes(b"")
+    with pytest.raises(AssertionError, match="must not be swept"):
+        main([*argv[:3], "100:1600:9", *argv[4:]])
