@@ -16,6 +16,7 @@ import gearframe as gf
 
 @pytest.mark.parametrize("name, speeds", [("single_stage_helical", [300.0, 450.0, 900.0]),
                                           ("type_a_helical", [460.0])])
+@pytest.mark.slow
 def test_cells_linearisation_matches_newmark_contact(name, speeds):
     nm = gf.run(name, speeds, solver="newmark")
     assert not nm.contact_loss.values.any()  # the per-cell equation is then linear

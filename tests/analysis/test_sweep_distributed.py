@@ -9,6 +9,7 @@ import gearframe as gf
 from gearframe.analysis.sweep import store_status
 
 distributed = pytest.importorskip("distributed")
+pytestmark = [pytest.mark.distributed, pytest.mark.slow]
 
 SPEEDS = np.linspace(200, 1500, 8)
 OVER = {"operation.torque": ["1200 N*m", "1700 N*m"]}

@@ -17,7 +17,7 @@ import pytest
 import gearframe as gf
 from gearframe.results.postprocess import quasi_static_deviation
 
-pytestmark = pytest.mark.filterwarnings("ignore")
+pytestmark = [pytest.mark.filterwarnings("ignore"), pytest.mark.slow]  # ISM against Newmark: minutes
 
 
 def _raw(name: str) -> dict:

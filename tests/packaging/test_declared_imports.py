@@ -104,3 +104,13 @@ def test_ci_runs_the_readme_test_line_in_its_own_venv():
     assert lines[1] in ci.splitlines()
     before = ci.split(lines[1], 1)[0]
     assert "-m venv" in before and "/bin/activate" in before
+
+
+def test_markers_are_registered_and_used():
+    """``-m "not slow and not browser"`` selects a quick subset: the markers exist and are used."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]
+    names = {m.split(":")[0] for m in config["markers"]}
+    assert {"slow", "browser", "distributed"} <= names
+    text = "\n".join(p.read_text() for p in (ROOT / "tests").rglob("test_*.py"))
+    for name in ("slow", "browser", "distributed"):
+        assert f"pytest.mark.{name}" in text, name

@@ -13,6 +13,7 @@ nbclient = pytest.importorskip("nbclient")
 NOTEBOOK = Path(__file__).resolve().parents[2] / "docs" / "sweeps.ipynb"
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(240)
 def test_sweeps_notebook_executes(tmp_path):
     work = tmp_path / NOTEBOOK.name
