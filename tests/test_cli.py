@@ -260,6 +260,7 @@ def _cli(*args, cwd=None):
     return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=300, cwd=cwd, env=env)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(EXE is None, reason="console script not installed")
 def test_script_validate_ok():
     r = _cli("validate", str(CATALOG / "single_stage_spur.toml"))
@@ -267,6 +268,7 @@ def test_script_validate_ok():
     assert "ok" in r.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(EXE is None, reason="console script not installed")
 @pytest.mark.parametrize("case", ["unknown_reference", "toml_syntax", "wrong_dimension", "wrong_schema"])
 def test_script_validate_malformed(tmp_path, case):
@@ -279,6 +281,7 @@ def test_script_validate_malformed(tmp_path, case):
     assert fragment in line
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(EXE is None, reason="console script not installed")
 def test_script_missing_file(tmp_path):
     r = _cli("validate", "absent.toml", cwd=tmp_path)
@@ -286,6 +289,7 @@ def test_script_missing_file(tmp_path):
     assert _one_line_error(r.stderr) == "error: absent.toml: file not found: absent.toml"
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(EXE is None, reason="console script not installed")
 def test_script_schema_and_python_m():
     r = _cli("schema")

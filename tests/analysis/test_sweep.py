@@ -111,6 +111,7 @@ def test_builder_reused_across_chunks(base, monkeypatch):
     assert len(calls) >= 6  # every chunk asked, only one built
 
 
+@pytest.mark.slow
 def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, reference):
     store = tmp_path / "s.zarr"
     real = sweep_mod._compute_chunk
@@ -165,6 +166,7 @@ def test_store_refuses_other_model_and_other_sweep(base, tmp_path):
         gf.sweep(base, SPEEDS[:2], over={"operation.torque": ["1 kN*m", "2 kN*m"]}, store=store)
 
 
+@pytest.mark.slow
 def test_store_with_parameter_dims_and_netcdf(relief, tmp_path):
     over = {DEPTH: ["20 um", "35 um"], "operation.torque": ["1200 N*m", "1600 N*m"]}
     lazy = gf.sweep(relief, SPEEDS[:3], over=over, speed_chunk=2)

@@ -35,6 +35,7 @@ def ran(app):
     return app
 
 
+@pytest.mark.slow
 def test_catalog_system_loads(app):
     assert app.error == ""
     assert app.model.name == "single-stage-spur"
@@ -84,6 +85,7 @@ def test_reference_is_kept_and_overlaid(ran):
     ran.damping = 0.1
 
 
+@pytest.mark.slow
 def test_downloads(ran, tmp_path):
     from gearframe.results.store import load_results
 

@@ -105,6 +105,7 @@ def mutated(draw):
     return data
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(mutated())
 def test_mutated_dicts_raise_only_input_error(data):

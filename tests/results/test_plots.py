@@ -17,6 +17,7 @@ def ds():
     return gf.run("single_stage_spur", np.linspace(200, 1500, 5))
 
 
+@pytest.mark.slow
 def test_every_helper_builds(ds):
     import holoviews as hv
 

@@ -9,6 +9,7 @@ from gearframe.cli import main
 from gearframe.results.store import load_results
 
 
+@pytest.mark.slow
 def test_cli_sweep_catalog_name(tmp_path, capsys):
     out = tmp_path / "out" / "single_stage_spur.zarr"
     rc = main(["sweep", "single_stage_spur", "--speed", "100:1600:24", "--out", str(out), "--no-progress"])
@@ -32,6 +33,7 @@ def test_cli_sweep_catalog_name(tmp_path, capsys):
     assert "another store path" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_rerun_on_complete_store_prints_saved_summary_without_sweeping(tmp_path, capsys, monkeypatch):
     import gearframe.analysis.sweep as sweep_module
 

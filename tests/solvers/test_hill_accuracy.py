@@ -47,6 +47,7 @@ def test_anderson_same_fixed_point(reference: np.ndarray) -> None:
     assert sol.converged and rel(sol.response, reference) < 1e-6
 
 
+@pytest.mark.slow
 def test_newmark_second_order_vs_hill() -> None:
     errs = []
     for N in (64, 128, 256, 512):

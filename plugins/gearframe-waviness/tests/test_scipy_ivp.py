@@ -27,6 +27,7 @@ def hill(problem):
     return sol.response
 
 
+@pytest.mark.slow
 def test_transient_agrees_with_ism(problem, hill):
     sol = gf.solvers.get("scipy_ivp").solve(problem)
     assert sol.converged
@@ -47,6 +48,7 @@ def test_shooting_agrees_with_ism(problem, hill):
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["RK45", "Radau"])
 def test_other_methods(problem, hill, method):
     sol = gf.solvers.get("scipy_ivp").solve(problem, method=method, rtol=1e-8, steady_state="shooting")
@@ -82,6 +84,7 @@ def test_interpolant_is_exact_at_samples_and_band_limited():
     assert ip(0.123)[0] == pytest.approx(np.cos(2 * np.pi * 3 * 0.123 / T) + 0.5, abs=1e-12)
 
 
+@pytest.mark.slow
 def test_run_on_the_catalog_model():
     """gf.run(..., solver="scipy_ivp") on the spur model agrees with the unfiltered ISM."""
     m = gf.load("single_stage_spur")
