@@ -7,10 +7,10 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .analysis.excitation import compute_excitations
 from .analysis.run import run
 from .model import Model, load
 from .system.assemble import assemble
+from .system.excitation import compute_excitations
 from .system.mean import mean_system
 from .system.modal import modes
 from .units import unit_attrs

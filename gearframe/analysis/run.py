@@ -10,10 +10,10 @@ import xarray as xr
 from ..errors import InputError
 from ..model import load
 from ..units import to_si_array, unit_attrs
-from .problem import builder
+from .options import BUILD_OPTIONS, split_options
 
-#: options that are not solver options
-_BUILD_OPTS = ("modes", "reduced", "damping", "selection", "linearisation")
+#: old name of :data:`~gearframe.analysis.options.BUILD_OPTIONS`
+_BUILD_OPTS = BUILD_OPTIONS
 
 
 def speeds_array(speed: Any, model=None) -> np.ndarray:
@@ -41,27 +41,19 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments); all other options go
     to the solver.
     """
-    from .. import solvers as _solvers
-
     model = load(model)
-    spec = model.spec
     speeds = speeds_array(speed, model)
-    name = solver or spec.solver.name
-    solver_opts = {**spec.solver.options(), **{k: v for k, v in opts.items() if k not in _BUILD_OPTS}}
-    build = {k: opts[k] for k in _BUILD_OPTS if k in opts and opts[k] is not None}
-    slv = _solvers.get(name)
-    contact = name == "newmark" and solver_opts.get("contact", True)
-    b = builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
-                damping=build.get("damping"), selection=build.get("selection", "strain_energy"),
-                contact=bool(contact), linearisation=build.get("linearisation", "averaged"))
+    ro = split_options(model, solver, opts)
+    slv = ro.solver_instance()
+    b = ro.reduced_system(model)
     problems = [b.at_speed(float(s)) for s in speeds]
-    sols = _solve_all(slv, problems, solver_opts, progress)
-    ds = results_dataset(b, speeds, sols, name, solver_opts)
-    _warn_flags(ds)
+    sols = _solve_all(slv, problems, ro.solver_options, progress)
+    ds = results_dataset(b, speeds, sols, ro.solver, ro.solver_options)
+    _warn_flags(ds, slv)
     return ds
 
 
-def _warn_flags(ds: xr.Dataset) -> None:
+def _warn_flags(ds: xr.Dataset, slv) -> None:
     """Say so, once per run, where results need care (they are flagged in the dataset too)."""
     import warnings
 
@@ -74,30 +66,33 @@ def _warn_flags(ds: xr.Dataset) -> None:
 
     bad = ~ds.converged.values
     if bad.any():
+        hint = f"; {slv.convergence_hint}" if slv.convergence_hint else ""
         warnings.warn(f"{ds.attrs['solver']} did not converge at {speeds(bad)} rad/s (see 'converged', "
-                      "'iterations'; try acceleration='anderson' for ism)", SolverWarning, stacklevel=3)
+                      f"'iterations'{hint})", SolverWarning, stacklevel=3)
     unstable = ~ds.stable.values & ds.stability_known.values
     if unstable.any():
         warnings.warn(f"periodic solution unstable (Floquet) at {speeds(unstable)} rad/s: a parametric "
                       "instability; the response there grows until contact is lost", SolverWarning, stacklevel=3)
-    if ds.attrs["solver"] != "newmark" and ds.total_contact_loss.values.any():
+    if not slv.uses_contact_model and ds.total_contact_loss.values.any():
+        from ..plugins import available
+
+        with_contact = [n for n, info in available("solvers").items() if info.cls.uses_contact_model]
+        check = f"; check with solver={with_contact[0]!r}" if with_contact else ""
         warnings.warn(f"tooth separation predicted at {speeds(ds.total_contact_loss.values.any(axis=1))} rad/s: "
-                      "the linearised excitations (eq. 18-20) do not hold there; check with solver='newmark'",
+                      f"the linearised excitations (eq. 18-20) do not hold there{check}",
                       SolverWarning, stacklevel=3)
 
 
 def _solve_all(slv, problems, options, progress):
-    if hasattr(slv, "solve_batch") and len(problems) > 1:
-        try:
-            return slv.solve_batch(problems, **options)
-        except TypeError:
-            pass
-    it = problems
-    if progress:
-        from tqdm.auto import tqdm
+    """All speeds through ``solve_batch``; with ``progress``, a solver without its own
+    (vectorised) batch is looped here under a tqdm bar, speed by speed."""
+    from ..plugins.base import Solver
 
-        it = tqdm(problems, desc=f"{slv.name}", unit="speed")
-    return [slv.solve(p, **options) for p in it]
+    if not progress or len(problems) < 2 or type(slv).solve_batch is not Solver.solve_batch:
+        return slv.solve_batch(problems, **options)
+    from tqdm.auto import tqdm
+
+    return [slv.solve(p, **options) for p in tqdm(problems, desc=f"{slv.name}", unit="speed")]
 
 
 def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options: dict) -> xr.Dataset:

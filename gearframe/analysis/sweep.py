@@ -45,7 +45,8 @@ import xarray as xr
 from ..errors import InputError
 from ..model import load
 from ..units import ureg
-from .run import _BUILD_OPTS, run, speeds_array
+from .options import split_options
+from .run import run, speeds_array
 
 #: variables of the run dataset that do not depend on speed (they get the parameter dims only)
 _MARKER = "chunk_done"
@@ -157,15 +158,11 @@ def _point_model(key: str, raw: Mapping[str, Any] | None, source: str, changes: 
 
 
 def _warm(model, solver: str | None, opts: Mapping[str, Any]) -> None:
-    """Build (once, under the point's lock) the cached speed-independent work that ``run`` will use."""
-    from .problem import builder
+    """Build (once, under the point's lock) the cached reduced system that ``run`` will use.
 
-    name = solver or model.spec.solver.name
-    solver_opts = {**model.spec.solver.options(), **{k: v for k, v in opts.items() if k not in _BUILD_OPTS}}
-    build = {k: opts[k] for k in _BUILD_OPTS if k in opts and opts[k] is not None}
-    contact = name == "newmark" and solver_opts.get("contact", True)
-    builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
-            damping=build.get("damping"), selection=build.get("selection", "strain_energy"), contact=bool(contact))
+    The same :func:`~gearframe.analysis.options.split_options` as ``run``, so the
+    system warmed here is the one ``run`` looks up (``linearisation`` included)."""
+    split_options(model, solver, opts).reduced_system(model)
 
 
 def _compute_chunk(key: str, raw: Mapping[str, Any], source: str, changes: Sequence[tuple[str, Any]],

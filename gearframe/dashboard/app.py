@@ -34,24 +34,40 @@ import param
 import xarray as xr
 
 from .. import InputError
+from ..analysis.options import split_options
 from ..model import catalog_names, load
 from . import export, plots
 
 hv.Store.set_current_backend("bokeh")
 
-__all__ = ["Explorer", "DEVIATION_TEMPLATES", "SYSTEM_FONT", "LocalFast", "page"]
+__all__ = ["Explorer", "DEVIATION_TEMPLATES", "deviation_templates", "SYSTEM_FONT", "LocalFast", "page"]
 
 #: a font every desktop has: no web font is fetched (plant networks are often closed)
 SYSTEM_FONT = ('system-ui, -apple-system, "Segoe UI", Roboto, "Helvetica Neue", "Noto Sans", '
                '"Liberation Sans", Arial, sans-serif')
 
-#: deviations the "add" control can put on a mesh (required parameters get these starting values)
-DEVIATION_TEMPLATES: dict[str, dict[str, Any]] = {
-    "tip_relief": {"member": "both", "depth": "20 um", "extent": 0.2, "shape": "linear"},
-    "lead_crowning": {"member": "both", "depth": "10 um"},
-    "eccentricity": {"member": "pinion", "magnitude": "20 um", "angle": "0 deg"},
-    "misalignment": {"member": "pinion", "deviation": "0.01 deg", "inclination": "0 deg"},
-}
+def deviation_templates() -> dict[str, dict[str, Any]]:
+    """Deviations the "add" control can put on a mesh: every installed deviation plugin with an
+    ``example`` (its starting values), by name."""
+    from .. import plugins
+
+    return {n: dict(i.cls.example) for n, i in plugins.available("deviations").items() if i.cls.example}
+
+
+def _solver_names() -> list[str]:
+    from .. import plugins
+
+    return list(plugins.available("solvers"))
+
+
+def _default_solver() -> str:
+    from ..model.schema import SolverSpec
+
+    return SolverSpec.model_fields["name"].default
+
+
+#: the templates at import time (see :func:`deviation_templates`)
+DEVIATION_TEMPLATES: dict[str, dict[str, Any]] = deviation_templates()
 
 
 class Fast(pn.theme.Fast):
@@ -106,7 +122,7 @@ class Explorer(pn.viewable.Viewer):
     system = param.Selector(default="single_stage_spur", objects=catalog_names(), doc="catalog system or upload")
     file = param.String(default=None, allow_None=True, doc="model file to preload (path)")
 
-    solver = param.Selector(default="ism", objects=["ism", "newmark"])
+    solver = param.Selector(default=_default_solver(), objects=_solver_names(), doc="an installed solver plugin")
     linearisation = param.Selector(default="averaged", objects=["averaged", "cells"],
                                    doc="ISM mesh model: the paper's averaged V_ms, or the full cell stiffness")
     speed_range = param.Range(default=(50.0, 1600.0), bounds=(1.0, 6000.0), doc="driver speed range [rad/s]")
@@ -251,15 +267,15 @@ class Explorer(pn.viewable.Viewer):
                     out.append((path, label, q[0], q[1]))
         return out
 
-    def add_deviation(self, mesh: int | str, model_name: str = "tip_relief", **params: Any) -> bool:
-        """Put a deviation on a mesh (starting values from :data:`DEVIATION_TEMPLATES`); re-validates."""
+    def add_deviation(self, mesh: int | str, model_name: str, **params: Any) -> bool:
+        """Put a deviation on a mesh (starting values from the plugin's ``example``); re-validates."""
         if self.model is None:
             return False
         raw = copy.deepcopy(self.model.raw)
         meshes = raw.get("meshes", [])
         idx = mesh if isinstance(mesh, int) else next(i for i, m in enumerate(meshes) if m.get("name") == mesh)
         meshes[idx].setdefault("deviations", []).append(
-            {"model": model_name, **DEVIATION_TEMPLATES.get(model_name, {}), **params})
+            {"model": model_name, **deviation_templates().get(model_name, {}), **params})
         try:
             model = load(raw, source=self.model.source)
         except InputError as exc:
@@ -297,14 +313,15 @@ class Explorer(pn.viewable.Viewer):
         background thread runs it in chunks and the page follows (progress, then plots)."""
         if self.running or self.model is None:
             return None
+        opts = {"solver": self.solver, "modes": int(self.modes), "damping": float(self.damping),
+                "linearisation": self.linearisation}
         try:
             model = self.run_model()
+            split_options(model, self.solver, {k: v for k, v in opts.items() if k != "solver"})  # as gf.run will
         except InputError as exc:
             self.error = str(exc)
             return None
         speeds = self.speeds
-        opts = {"solver": self.solver, "modes": int(self.modes), "damping": float(self.damping),
-                "linearisation": self.linearisation}
         self.error = ""
         self.running = True
         self.progress = 0
@@ -479,7 +496,7 @@ class Explorer(pn.viewable.Viewer):
         self.selected_text = pn.pane.Markdown("", css_classes=["gf-selected"])
         self.clear_ref_button = _btn(w.Button, "Clear reference", "light")
         self.clear_ref_button.on_click(lambda _e: self.clear_reference())
-        self.dev_add_model = _named(w.Select, "Add deviation", options=list(DEVIATION_TEMPLATES), width=150)
+        self.dev_add_model = _named(w.Select, "Add deviation", options=list(deviation_templates()), width=150)
         self.dev_add_mesh = _named(w.Select, "on mesh", options=[], width=110)
         self.dev_add_button = _btn(w.Button, "Add", "light", width=60, align="end")
         self.dev_add_button.on_click(lambda _e: self.add_deviation(self.dev_add_mesh.value, self.dev_add_model.value))

@@ -1,12 +1,13 @@
-"""Eccentricity of one member: its kinematic (geometric) effect on the mesh."""
+"""Eccentricity of one member: its kinematic effect on the mesh and its inertial load (eq. 11–13)."""
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
-from ..plugins.base import DeviationModel, Param
+from ..elements.gear import eccentricity_inertial_force
+from ..plugins.base import DeviationModel, MemberMotion, Param
 from ._common import MEMBER_ONE, to_normal
 
 __all__ = ["Eccentricity"]
@@ -24,12 +25,15 @@ class Eccentricity(DeviationModel):
 
     (pinion offset along n_t closes the mesh, gear offset opens it). It is
     uniform over the cells, so it leaves the gaps δe unchanged and acts
-    through the no-load TE e*(θ) (eq. 1, 2), once per member revolution. The
-    inertial terms of eq. 11–13 are the model layer's.
+    through the no-load TE e*(θ) (eq. 1, 2), once per member revolution.
+    Its inertial load, the rotating unbalance m E Ω² of eq. 11–13, is
+    :meth:`inertial_force`.
     """
 
     name: ClassVar[str] = "eccentricity"
     description: ClassVar[str] = "rotating eccentricity of a member (magnitude, angular position)"
+    example: ClassVar[dict[str, Any]] = {"member": "pinion", "magnitude": "20 um", "angle": "0 deg"}
+    needs_flank_geometry: ClassVar[bool] = False  # the base circle is enough
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER_ONE,
         "magnitude": Param(unit="m", required=True, doc="eccentricity E", minimum=0.0),
@@ -39,15 +43,23 @@ class Eccentricity(DeviationModel):
     def _member(self) -> str:
         return self.params.get("member") or "pinion"
 
-    def normal_deviation(self, cells, mesh) -> np.ndarray:
+    def normal_deviation(self, pair, cells) -> np.ndarray:
         E = float(self.params["magnitude"])
         lam = float(self.params.get("angle") or 0.0)
-        a = mesh.working_pressure_angle
+        a = pair.working_pressure_angle
         if self._member() == "pinion":
             e = E * np.sin(a + lam + cells.pinion_angle)
         else:
             e = E * np.sin(lam + cells.gear_angle - a)
-        return np.where(cells.active, (e * to_normal(mesh))[:, None], 0.0)
+        return np.where(cells.active, (e * to_normal(pair))[:, None], 0.0)
 
-    def periods(self, mesh) -> tuple[str, ...]:
+    def periods(self, pair) -> tuple[str, ...]:
         return (self._member(),)
+
+    def inertial_force(self, pair, member: MemberMotion) -> np.ndarray | None:
+        """Ĥ of eq. 13 on the eccentric member per (rad/s)² of driver speed: m E Ω² turning with it."""
+        if member.role != self._member():
+            return None
+        return eccentricity_inertial_force(member.mass, member.polar_inertia, float(self.params["magnitude"]),
+                                           float(self.params.get("angle") or 0.0), member.speed_ratio, 0.0,
+                                           member.angle)

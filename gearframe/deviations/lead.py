@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -25,6 +25,7 @@ class LeadCrowning(DeviationModel):
 
     name: ClassVar[str] = "lead_crowning"
     description: ClassVar[str] = "parabolic lead crowning (depth at the face ends) with optional end relief"
+    example: ClassVar[dict[str, Any]] = {"member": "both", "depth": "10 um"}
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER,
         "depth": Param(unit="m", required=True, doc="crowning depth C_β at the face ends", minimum=0.0),
@@ -36,8 +37,8 @@ class LeadCrowning(DeviationModel):
         ),
     }
 
-    def normal_deviation(self, cells, mesh) -> np.ndarray:
-        b = mesh.face_width
+    def normal_deviation(self, pair, cells) -> np.ndarray:
+        b = pair.face_width
         u = 2 * cells.z / b
         e = float(self.params["depth"]) * u**2
         ce = float(self.params.get("end_relief") or 0.0)
@@ -45,4 +46,4 @@ class LeadCrowning(DeviationModel):
         if ce > 0 and ext > 0:
             z0 = 0.5 * b - ext * b
             e = e + ce * np.clip((np.abs(cells.z) - z0) / (0.5 * b - z0), 0.0, None)
-        return -len(members(self.params.get("member"))) * e * to_normal(mesh)
+        return -len(members(self.params.get("member"))) * e * to_normal(pair)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -30,16 +30,17 @@ class Misalignment(DeviationModel):
 
     name: ClassVar[str] = "misalignment"
     description: ClassVar[str] = "deviation and inclination angles of a member's axis"
+    example: ClassVar[dict[str, Any]] = {"member": "pinion", "deviation": "0.01 deg", "inclination": "0 deg"}
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER_ONE,
         "deviation": Param(unit="rad", default=0.0, doc="rotation in the plane of the axes (about f)"),
         "inclination": Param(unit="rad", default=0.0, doc="rotation out of the plane of the axes (about e)"),
     }
 
-    def normal_deviation(self, cells, mesh) -> np.ndarray:
-        a = mesh.working_pressure_angle
+    def normal_deviation(self, pair, cells) -> np.ndarray:
+        a = pair.working_pressure_angle
         dev = float(self.params.get("deviation") or 0.0)
         inc = float(self.params.get("inclination") or 0.0)
         slope = dev * math.sin(a) - cells.rotation_sign * inc * math.cos(a)
         sign = 1.0 if (self.params.get("member") or "pinion") == "pinion" else -1.0
-        return sign * slope * cells.z * to_normal(mesh)
+        return sign * slope * cells.z * to_normal(pair)

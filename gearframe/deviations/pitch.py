@@ -44,6 +44,7 @@ class PitchError(DeviationModel):
 
     name: ClassVar[str] = "pitch_error"
     description: ClassVar[str] = "per-tooth pitch errors (single or cumulative) of one member"
+    needs_flank_geometry: ClassVar[bool] = False  # the teeth count is enough
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER_ONE,
         "values": Param(
@@ -60,9 +61,9 @@ class PitchError(DeviationModel):
     def _member(self) -> str:
         return self.params.get("member") or "pinion"
 
-    def normal_deviation(self, cells, mesh) -> np.ndarray:
+    def normal_deviation(self, pair, cells) -> np.ndarray:
         m = self._member()
-        teeth = mesh.pinion_teeth if m == "pinion" else mesh.gear_teeth
+        teeth = pair.pinion_teeth if m == "pinion" else pair.gear_teeth
         vals = np.atleast_1d(np.asarray(self.params["values"], dtype=float))
         if teeth is None or vals.size != teeth:
             raise InputError(
@@ -70,8 +71,8 @@ class PitchError(DeviationModel):
             )
         F = cumulative_pitch(vals, self.params.get("kind") or "cumulative")
         idx = cells.pinion_tooth if m == "pinion" else cells.gear_tooth
-        scale = math.cos(mesh.transverse_pressure_angle) * to_normal(mesh)
+        scale = math.cos(pair.transverse_pressure_angle) * to_normal(pair)
         return np.where(cells.active, F[idx] * scale, 0.0)
 
-    def periods(self, mesh) -> tuple[str, ...]:
+    def periods(self, pair) -> tuple[str, ...]:
         return (self._member(),)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -27,6 +27,7 @@ class TipRelief(DeviationModel):
 
     name: ClassVar[str] = "tip_relief"
     description: ClassVar[str] = "linear or parabolic tip relief (depth, extent of the active profile)"
+    example: ClassVar[dict[str, Any]] = {"member": "both", "depth": "20 um", "extent": 0.2, "shape": "linear"}
     reserved: ClassVar[tuple[str, ...]] = ("model",)
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER,
@@ -39,7 +40,7 @@ class TipRelief(DeviationModel):
         "shape": Param(kind="str", default="linear", choices=("linear", "parabolic"), doc="relief shape"),
     }
 
-    def normal_deviation(self, cells, mesh) -> np.ndarray:
+    def normal_deviation(self, pair, cells) -> np.ndarray:
         depth = float(self.params["depth"])
         extent = float(self.params.get("extent", 0.2) if self.params.get("extent") is not None else 0.2)
         power = 2.0 if self.params.get("shape") == "parabolic" else 1.0
@@ -47,8 +48,8 @@ class TipRelief(DeviationModel):
         if depth == 0 or extent == 0:
             return out
         for m in members(self.params.get("member")):
-            rs, rt = active_limits(mesh, m)
+            rs, rt = active_limits(pair, m)
             r0 = rt - extent * (rt - rs)
-            u = np.clip((roll(cells, mesh, m) - r0) / (rt - r0), 0.0, None)
+            u = np.clip((roll(cells, pair, m) - r0) / (rt - r0), 0.0, None)
             out -= depth * u**power
-        return out * to_normal(mesh)
+        return out * to_normal(pair)

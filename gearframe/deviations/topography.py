@@ -182,11 +182,11 @@ class FlankTopography(DeviationModel):
             params.get("deviation_unit") or "um",
         )
 
-    def normal_deviation(self, cells, mesh) -> np.ndarray:
+    def normal_deviation(self, pair, cells) -> np.ndarray:
         m = self.params.get("member") or "pinion"
         rho = cells.xi if m == "pinion" else cells.p2
         if self.kind == "diameter":
-            rb = mesh.base_radius_pinion if m == "pinion" else mesh.base_radius_gear
+            rb = pair.base_radius_pinion if m == "pinion" else pair.base_radius_gear
             if self.profile[0] < 2 * rb * (1 - 1e-9):
                 raise InputError(
                     f"diameters below the base diameter {2 * rb:g} m of the {m}", str(self.params.get("file"))
@@ -195,4 +195,4 @@ class FlankTopography(DeviationModel):
         else:
             prof = self.profile
         e = bilinear(prof, self.face, self.values, rho, cells.z)
-        return np.where(cells.active, e * to_normal(mesh), 0.0)
+        return np.where(cells.active, e * to_normal(pair), 0.0)

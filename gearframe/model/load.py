@@ -216,10 +216,11 @@ def check_references(spec: ModelSpec) -> None:
         _bind_plugin("stiffness", m.stiffness, f"{p}.stiffness")
         cls = plugins.get("stiffness", m.stiffness.model)
         flanks = gp.has_flanks and gg.has_flanks
-        if getattr(cls, "needs_flank_geometry", True) and not flanks:
+        if cls.needs_flank_geometry and not flanks:
+            circle_only = [n for n, i in plugins.available("stiffness").items() if not i.cls.needs_flank_geometry]
             raise InputError(
                 f"stiffness model {m.stiffness.model!r} needs flank geometry (normal_module) on both gears; "
-                "use { model = \"constant\", value = \"…\" } for gears given only by their circles",
+                f"for gears given only by their circles use one of: {', '.join(map(repr, circle_only))}",
                 f"{p}.stiffness.model",
             )
         if flanks and abs(gp.normal_module - gg.normal_module) > 1e-12:
@@ -232,7 +233,7 @@ def check_references(spec: ModelSpec) -> None:
             if d.raw_params().get("member") not in (None, "pinion", "gear", "both"):
                 raise InputError("member must be 'pinion', 'gear' or 'both'", f"{p}.deviations[{j}].member")
             _bind_plugin("deviations", d, f"{p}.deviations[{j}]")
-            if not flanks and d.model not in ("eccentricity", "pitch_error"):
+            if not flanks and plugins.get("deviations", d.model).needs_flank_geometry:
                 raise InputError(f"deviation {d.model!r} needs flank geometry on both gears",
                                  f"{p}.deviations[{j}].model")
 

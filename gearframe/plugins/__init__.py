@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from importlib.metadata import entry_points
 
 from ..errors import InputError, suggest
-from .base import DeviationModel, ElementType, Param, Plugin, Solution, Solver, StiffnessModel
+from .base import DeviationModel, ElementType, MemberMotion, Param, Plugin, Solution, Solver, StiffnessModel
 
 GROUPS = {
     "elements": "gearframe.elements",
@@ -31,7 +31,7 @@ BASES = {
 }
 
 __all__ = [
-    "GROUPS", "Param", "Plugin", "DeviationModel", "StiffnessModel", "ElementType",
+    "GROUPS", "Param", "Plugin", "DeviationModel", "StiffnessModel", "ElementType", "MemberMotion",
     "Solver", "Solution", "PluginInfo", "available", "get", "describe", "refresh",
     "DuplicatePluginError", "register",
 ]

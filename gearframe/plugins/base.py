@@ -20,7 +20,7 @@ Groups (entry points):
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -92,6 +92,9 @@ class Plugin:
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
     parameters: ClassVar[dict[str, Param]] = {}
+    #: a typical parameter set as a model file writes it (quantity strings); the dashboard's
+    #: "add" control offers the plugins that have one, and the contract tests validate it
+    example: ClassVar[dict[str, Any]] = {}
     #: keys that the framework consumes itself and passes through untouched
     reserved: ClassVar[tuple[str, ...]] = ()
 
@@ -127,6 +130,25 @@ class Plugin:
         return cls(**cls.validate_parameters(raw, path))
 
 
+@dataclass(frozen=True)
+class MemberMotion:
+    """One member (pinion or gear) of a mesh as :meth:`DeviationModel.inertial_force` sees it.
+
+    ``speed_ratio`` is the member's signed angular speed per unit driver speed
+    (about +z), ``angle`` [rad] its rigid-body rotation at the base-period
+    samples (``speed_ratio`` × driver angle), ``mass`` [kg] and
+    ``polar_inertia`` / ``diametral_inertia`` [kg·m²] its rigid-body inertia.
+    """
+
+    role: str  # "pinion" or "gear"
+    name: str  # the gear's name in the model file
+    mass: float
+    polar_inertia: float
+    diametral_inertia: float
+    speed_ratio: float
+    angle: np.ndarray
+
+
 class DeviationModel(Plugin):
     """A normal deviation e(M_i) on the cells of a mesh (paper §2, eq. 4).
 
@@ -135,22 +157,75 @@ class DeviationModel(Plugin):
     The framework sums all deviations of a mesh and forms the gap
     δe_s(M_i) = e_s(M*) − e_s(M_i) with e_s(M*) = max_i e_s(M_i) (eq. 2, 4).
 
-    ``reserved`` holds ``model`` (the plugin name) and ``member``.
+    Hooks (every one but :meth:`normal_deviation` has a default), all with the
+    argument order ``(pair, …)`` of :class:`StiffnessModel`:
+
+    - :meth:`normal_deviation` ``(pair, cells)`` — e(M_i) on the cells;
+    - :meth:`periods` ``(pair)`` — the member rotations the deviation repeats on;
+    - :meth:`inertial_force` ``(pair, member)`` — a speed² inertial load (eq. 11–13);
+    - :attr:`needs_flank_geometry` — False if the deviation works for gears
+      given only by their circles (checked at load time).
+
+    ``reserved`` holds ``model`` (the plugin name).
     """
 
     reserved: ClassVar[tuple[str, ...]] = ("model",)
+    #: whether the deviation needs the gears' flank geometry (module, teeth, …)
+    needs_flank_geometry: ClassVar[bool] = True
 
-    def normal_deviation(self, cells: Any, mesh: Any) -> np.ndarray:
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        _adapt_legacy_order(cls)
+
+    def normal_deviation(self, pair: Any, cells: Any) -> np.ndarray:
         """Return e(M_i) [m] with the shape of ``cells.xi`` (positions × cells)."""
         raise NotImplementedError
 
-    def periods(self, mesh: Any) -> tuple[str, ...]:
+    def periods(self, pair: Any) -> tuple[str, ...]:
         """Which rotation periods this deviation needs in the base period.
 
         A subset of ``("pinion", "gear")``: e.g. a pitch error on the pinion
         repeats once per pinion revolution. Empty for mesh-periodic deviations.
         """
         return ()
+
+    def inertial_force(self, pair: Any, member: MemberMotion) -> np.ndarray | None:
+        """Inertial load on ``member``'s node per (rad/s)² of driver speed, or None.
+
+        Shape (6, N) over ``[x, y, z, rx, ry, rz]`` [N, N, N, N·m, N·m, N·m] at
+        the N base-period samples (``member.angle``), at constant driver
+        speed; the framework multiplies it by Ω_in² and adds it to the
+        right-hand side (the Ĥ_s of eq. 13). Called once per member of the
+        mesh; the default is None (a purely geometric deviation).
+        """
+        return None
+
+
+def _adapt_legacy_order(cls: type) -> None:
+    """Accept (with a DeprecationWarning) a ``normal_deviation(self, cells, mesh)`` override.
+
+    gearframe < 0.2 called deviations as ``(cells, mesh)`` and stiffness
+    models as ``(mesh, cells)``; both now take ``(pair, cells)``. A plugin
+    written for the old order is recognised by its first parameter's name.
+    """
+    import inspect
+    import warnings
+
+    fn = cls.__dict__.get("normal_deviation")
+    if fn is None:
+        return
+    names = list(inspect.signature(fn).parameters)
+    if len(names) < 3 or names[1] != "cells":
+        return
+    warnings.warn(f"{cls.__module__}.{cls.__qualname__}.normal_deviation(self, cells, mesh): the argument "
+                  "order is now (pair, cells); the old order is accepted for now", DeprecationWarning,
+                  stacklevel=3)
+
+    def normal_deviation(self, pair, cells):
+        return fn(self, cells, pair)
+
+    normal_deviation.__doc__ = fn.__doc__
+    cls.normal_deviation = normal_deviation
 
 
 class StiffnessModel(Plugin):
@@ -160,7 +235,7 @@ class StiffnessModel(Plugin):
     #: whether the model needs the gears' flank geometry (module, teeth, …)
     needs_flank_geometry: ClassVar[bool] = True
 
-    def stiffness_per_length(self, mesh: Any, cells: Any) -> np.ndarray:
+    def stiffness_per_length(self, pair: Any, cells: Any) -> np.ndarray:
         """Stiffness per unit contact length [N/m/m] at each cell (shape of ``cells.xi``)."""
         raise NotImplementedError
 
@@ -168,8 +243,9 @@ class StiffnessModel(Plugin):
 class ElementType(Plugin):
     """A structural element usable in model files.
 
-    ``matrices(**si_params)`` returns (M, K, C) over the element's dofs, and
-    ``dofs`` names them as (local node, component) pairs.
+    The validated parameters are in ``self.params`` (SI floats); ``matrices()``
+    returns (M, K, C) over the element's dofs, and ``dofs()`` names them as
+    (local node, component) pairs.
     """
 
     reserved: ClassVar[tuple[str, ...]] = ("type", "shaft", "node")
@@ -197,12 +273,33 @@ class Solver(Plugin):
     """Solves a ParametricProblem (eq. 22 or 14) for its periodic response.
 
     Subclasses implement ``_solve(problem, **options)``; ``solve`` validates
-    the options against :attr:`parameters` first.
+    the options against :attr:`parameters` first. ``solve_batch`` solves a
+    list of problems that differ only in period and force (the speeds of a
+    run); the default loops over :meth:`solve`, a solver that can vectorise
+    over speeds overrides it.
+
+    ``uses_contact_model``: the solver can use the cells of the problem's
+    optional :class:`~gearframe.solvers.ContactModel` (unilateral contact).
+    ``gf.run`` then builds the problem with one, unless the solver's option
+    ``contact`` is false, and does not warn about a loss of contact that the
+    linearised excitations cannot represent (the solver sees it itself).
     """
+
+    uses_contact_model: ClassVar[bool] = False
+    #: a hint added to the warning when the solver did not converge
+    convergence_hint: ClassVar[str] = ""
 
     def solve(self, problem: Any, **options: Any) -> Solution:
         opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
         return self._solve(problem, **opts)
+
+    def solve_batch(self, problems: Sequence[Any], **options: Any) -> list[Solution]:
+        """Solve every problem (problems that differ only in period and force); the default loops."""
+        return [self.solve(p, **options) for p in problems]
+
+    def wants_contact_model(self, options: Mapping[str, Any]) -> bool:
+        """Whether a problem for this solver with these options should carry a ContactModel."""
+        return bool(self.uses_contact_model and options.get("contact", True))
 
     def params_raw(self) -> dict[str, Any]:
         return {k: v for k, v in self.params.items() if v is not None}

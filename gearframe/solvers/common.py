@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from ..errors import InputError
-from ..plugins.base import Solution, Solver
+from ..plugins.base import Solver
 from .floquet import floquet
 from .problem import ParametricProblem
 
@@ -20,11 +19,7 @@ def check_problem(problem: Any) -> ParametricProblem:
 
 
 class PeriodicSolver(Solver):
-    """A Solver of eq. (22) with a batch API (problems differing only in period and force)."""
-
-    def solve_batch(self, problems: Sequence[ParametricProblem], **options: Any) -> list[Solution]:
-        """Solve every problem; the default loops over them."""
-        return [self.solve(p, **options) for p in problems]
+    """A Solver of eq. (22); ``solve_batch`` is on :class:`~gearframe.plugins.Solver` itself now."""
 
 
 def stability(problem: ParametricProblem, substeps: int = 1) -> tuple[bool, dict[str, Any]]:

@@ -68,6 +68,7 @@ class IterativeSpectralMethod(PeriodicSolver):
 
     name: ClassVar[str] = "ism"
     description: ClassVar[str] = "Iterative spectral method (fixed point on filtered spectra, §4.3)"
+    convergence_hint: ClassVar[str] = "try acceleration='anderson'"
     parameters: ClassVar[dict[str, Param]] = {
         "tolerance": Param(None, 1e-6, "convergence threshold ε on R_α (eq. 29) and on the relative change of the spectra [-]", minimum=0.0),
         "relaxation": Param(None, 0.2, "relaxation factor σ of eq. (27–28); the paper uses 0.2 for spur gears [-]", minimum=0.0, maximum=0.95),

@@ -88,6 +88,7 @@ class Newmark(PeriodicSolver):
 
     name: ClassVar[str] = "newmark"
     description: ClassVar[str] = "Implicit Newmark (average acceleration) to steady state, optional normal contact"
+    uses_contact_model: ClassVar[bool] = True  # option ``contact`` (default True) turns it off
     parameters: ClassVar[dict[str, Param]] = {
         "tolerance": Param(None, 1e-6, "relative change of the response between two periods at steady state [-]", minimum=0.0),
         "max_periods": Param(None, 400, "maximum number of periods integrated", kind="int", minimum=1),

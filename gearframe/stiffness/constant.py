@@ -65,8 +65,8 @@ class ConstantStiffness(StiffnessModel):
         high = pairs_in_contact_mid_face(pair, theta) >= math.ceil(eps)
         return np.where(high, value * (1 + (1 - duty) * v), value * (1 - duty * v))
 
-    def stiffness_per_length(self, mesh: PairGeometry, cells) -> np.ndarray:
-        K = self.mesh_stiffness(mesh, cells.pinion_angle)
+    def stiffness_per_length(self, pair: PairGeometry, cells) -> np.ndarray:
+        K = self.mesh_stiffness(pair, cells.pinion_angle)
         L = np.where(cells.active, cells.length, 0.0).sum(axis=1)
         with np.errstate(divide="ignore", invalid="ignore"):
             kp = np.where(L > 0, K / L, 0.0)

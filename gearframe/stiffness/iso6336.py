@@ -140,5 +140,5 @@ class ISO6336(StiffnessModel):
             / pair.transverse_contact_ratio
         )
 
-    def stiffness_per_length(self, mesh: PairGeometry, cells) -> np.ndarray:
-        return np.where(cells.active, self.per_length(mesh), 0.0)
+    def stiffness_per_length(self, pair: PairGeometry, cells) -> np.ndarray:
+        return np.where(cells.active, self.per_length(pair), 0.0)

@@ -173,6 +173,6 @@ class WeberBanaschek(StiffnessModel):
             self._cache = (pair, xs, ks)
         return self._cache[1], self._cache[2]
 
-    def stiffness_per_length(self, mesh: PairGeometry, cells) -> np.ndarray:
-        xs, ks = self.profile(mesh)
+    def stiffness_per_length(self, pair: PairGeometry, cells) -> np.ndarray:
+        xs, ks = self.profile(pair)
         return np.where(cells.active, np.interp(cells.xi, xs, ks), 0.0)

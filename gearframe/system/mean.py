@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .excitation import Excitations, compute_excitations
 from .static import static_solution
 
 
@@ -16,7 +17,7 @@ class MeanSystem:
     mesh_vectors: np.ndarray  # (S, n) V̂_ms
     mean_stiffness: np.ndarray  # (S,) k_ms
     static: np.ndarray  # X̄o (n,)
-    excitations: object
+    excitations: Excitations
 
     @property
     def static_mesh_force(self) -> np.ndarray:
@@ -28,8 +29,6 @@ def mean_system(system, samples: int | None = None) -> MeanSystem:
     key = ("mean", samples)
     if key in system._cache:
         return system._cache[key]
-    from ..analysis.excitation import compute_excitations
-
     exc = compute_excitations(system, samples)
     n = system.n
     S = len(system.meshes)

@@ -96,23 +96,30 @@ def test_over_relief_depth_matches_run_on_replaced_model(relief):
     assert float(np.abs(te.isel({DEPTH: 0}) - te.isel({DEPTH: 1})).max()) > 1e-7
 
 
-def test_builder_reused_across_chunks(base, monkeypatch):
-    from gearframe.analysis import problem
+@pytest.mark.parametrize("opts", [{}, {"linearisation": "cells"}])
+def test_reduced_system_reused_across_chunks(base, monkeypatch, opts):
+    """Every chunk asks for the reduced system; one is built, and it is the one ``run`` uses:
+    the sweep's warm-up splits the options like ``run`` (``linearisation`` included)."""
+    from gearframe.analysis import reduction
 
     calls = []
-    real = problem.builder
+    real = reduction.reduced_system
 
     def counting(model, **kw):
-        calls.append(model.content_hash)
+        calls.append(kw)
         return real(model, **kw)
 
-    monkeypatch.setattr(problem, "builder", counting)
+    monkeypatch.setattr(reduction, "reduced_system", counting)
     model = gf.load(copy.deepcopy(base.raw))  # fresh Model object: nothing cached yet
-    ds = gf.sweep(model, SPEEDS, speed_chunk=1)
+    ds = gf.sweep(model, SPEEDS, speed_chunk=1, **opts)
     ds.compute(scheduler="threads")
     system = model._cache["system"]
-    assert sum(1 for k in system._cache if isinstance(k, tuple) and k[0] == "builder") == 1
+    keys = [k for k in system._cache if isinstance(k, tuple) and k[0] == "reduced"]
+    assert len(keys) == 1
+    assert keys[0][-1] == opts.get("linearisation", "averaged")
     assert len(calls) >= 6  # every chunk asked, only one built
+    assert all(kw == calls[0] for kw in calls)
+    assert ds.attrs["linearisation"] == opts.get("linearisation", "averaged")
 
 
 def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, reference):

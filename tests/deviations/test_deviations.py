@@ -23,7 +23,7 @@ def spur():
 def test_tip_relief_linear_both(spur):
     pr, c = spur
     d = TipRelief.from_config({"depth": "20 um", "extent": 0.25, "shape": "linear"})
-    e = d.normal_deviation(c, pr)
+    e = d.normal_deviation(pr, c)
     g = pr.path_length
     x = c.xi[c.active]
     ee = e[c.active]
@@ -34,7 +34,7 @@ def test_tip_relief_linear_both(spur):
     assert np.allclose(ee[gear], -20e-6 * ((pr.xi_start + 0.25 * g) - x[gear]) / (0.25 * g))
     assert ee.min() >= -20e-6
     par = TipRelief.from_config({"depth": "20 um", "extent": 0.25, "shape": "parabolic", "member": "pinion"})
-    ep = par.normal_deviation(c, pr)[c.active]
+    ep = par.normal_deviation(pr, c)[c.active]
     assert np.all(ep[gear] == 0) and np.all(ep[pin] >= ee[pin] - 1e-18)
     assert TipRelief.periods(d, pr) == ()
 
@@ -42,7 +42,7 @@ def test_tip_relief_linear_both(spur):
 def test_tip_relief_helical_projection():
     pr = table1(True)
     c = cell_grid(pr, [0.0], 10)
-    e = TipRelief.from_config({"depth": 1e-5, "extent": 1.0, "member": "pinion"}).normal_deviation(c, pr)
+    e = TipRelief.from_config({"depth": 1e-5, "extent": 1.0, "member": "pinion"}).normal_deviation(pr, c)
     xi = c.xi[c.active]
     expect = -1e-5 * (xi - pr.xi_start) / pr.path_length * math.cos(pr.base_helix_angle)
     assert np.allclose(e[c.active], expect)
@@ -50,10 +50,10 @@ def test_tip_relief_helical_projection():
 
 def test_lead_crowning(spur):
     pr, c = spur
-    e = LeadCrowning.from_config({"depth": "10 um", "member": "gear"}).normal_deviation(c, pr)
+    e = LeadCrowning.from_config({"depth": "10 um", "member": "gear"}).normal_deviation(pr, c)
     assert np.allclose(e, -10e-6 * (2 * c.z / 0.072) ** 2)
     e2 = LeadCrowning.from_config({"depth": 0, "end_relief": "5 um", "end_extent": 0.1}).normal_deviation(
-        c, pr
+        pr, c
     )
     assert np.all(e2[np.abs(c.z) < 0.036 - 0.0072] == 0)
     assert e2.min() == pytest.approx(-2 * 5e-6 * (0.036 - 0.0036 - 0.0288) / 0.0072)
@@ -64,13 +64,13 @@ def test_pitch_error(spur):
     vals = np.zeros(27)
     vals[3] = 1e-5
     d = PitchError.from_config({"member": "pinion", "values": [f"{v} m" for v in vals]})
-    e = d.normal_deviation(c, pr)
+    e = d.normal_deviation(pr, c)
     on = (c.pinion_tooth == 3) & c.active
     assert np.allclose(e[on], 1e-5 * math.cos(20 * math.pi / 180))
     assert np.all(e[~on] == 0)
     assert d.periods(pr) == ("pinion",)
     with pytest.raises(InputError):
-        PitchError.from_config({"member": "gear", "values": [0.0] * 27}).normal_deviation(c, pr)
+        PitchError.from_config({"member": "gear", "values": [0.0] * 27}).normal_deviation(pr, c)
     assert np.allclose(cumulative_pitch([1.0, -1.0, 2.0, -2.0], "single"), [1, 0, 2, 0])
     with pytest.raises(InputError):
         PitchError.validate_parameters({"values": [1e-6], "kind": "sum"})
@@ -79,9 +79,9 @@ def test_pitch_error(spur):
 def test_misalignment_linear_across_face(spur):
     pr, c = spur
     a = pr.working_pressure_angle
-    e = Misalignment.from_config({"member": "pinion", "deviation": "0.1 mrad"}).normal_deviation(c, pr)
+    e = Misalignment.from_config({"member": "pinion", "deviation": "0.1 mrad"}).normal_deviation(pr, c)
     assert np.allclose(e, 1e-4 * math.sin(a) * c.z)
-    e = Misalignment.from_config({"member": "gear", "inclination": "0.1 mrad"}).normal_deviation(c, pr)
+    e = Misalignment.from_config({"member": "gear", "inclination": "0.1 mrad"}).normal_deviation(pr, c)
     assert np.allclose(e, 1e-4 * math.cos(a) * c.z)  # −(−ε γ cos α z), ε = +1
     assert Misalignment.validate_parameters({"deviation": "0.01 deg"})["deviation"] == pytest.approx(
         1.745e-4, rel=1e-3
@@ -93,11 +93,11 @@ def test_eccentricity_once_per_revolution():
     th = np.linspace(0, 2 * math.pi, 271)
     c = cell_grid(pr, th, 4)
     d = Eccentricity.from_config({"member": "pinion", "magnitude": "10 um", "angle": "30 deg"})
-    e = d.normal_deviation(c, pr)
+    e = d.normal_deviation(pr, c)
     row = np.array([r[a].mean() for r, a in zip(e, c.active)])
     assert np.allclose(row, 1e-5 * np.sin(pr.working_pressure_angle + math.radians(30) + th))
     assert d.periods(pr) == ("pinion",)
-    g = Eccentricity.from_config({"member": "gear", "magnitude": "10 um"}).normal_deviation(c, pr)
+    g = Eccentricity.from_config({"member": "gear", "magnitude": "10 um"}).normal_deviation(pr, c)
     assert np.allclose(g[:, 0], 1e-5 * np.sin(c.gear_angle - pr.working_pressure_angle))
 
 
@@ -117,7 +117,7 @@ def test_topography_csv(tmp_path, spur):
     path = tmp_path / "topo.csv"
     write_csv(path, prof, face, vals)
     d = FlankTopography.from_config({"member": "pinion", "file": str(path)})
-    e = d.normal_deviation(c, pr)
+    e = d.normal_deviation(pr, c)
     x_mm, z_mm = c.xi * 1e3, c.z * 1e3
     expect = (0.2 * np.clip(x_mm, 5, 30) + 0.1 * z_mm) * 1e-6
     assert np.allclose(e[c.active], expect[c.active])
@@ -129,7 +129,7 @@ def test_topography_csv(tmp_path, spur):
     dg = FlankTopography.from_config(
         {"member": "gear", "file": str(tmp_path / "d.csv"), "profile_coordinate": "diameter"}
     )
-    assert np.allclose(dg.normal_deviation(c, pr)[c.active], 1e-6)
+    assert np.allclose(dg.normal_deviation(pr, c)[c.active], 1e-6)
 
 
 def test_topography_netcdf(tmp_path, spur):
@@ -148,7 +148,7 @@ def test_topography_netcdf(tmp_path, spur):
     path = tmp_path / "t.nc"
     da.to_dataset().to_netcdf(path)
     d = FlankTopography.from_config({"member": "pinion", "file": str(path)})
-    assert np.allclose(d.normal_deviation(c, pr)[c.active], 2e-6)
+    assert np.allclose(d.normal_deviation(pr, c)[c.active], 2e-6)
 
 
 @pytest.mark.parametrize(

@@ -51,7 +51,7 @@ def analyse(
     k = model.stiffness_per_length(pair, cells) * cells.length
     e = np.zeros(cells.xi.shape)
     for d in deviations:
-        e = e + d.normal_deviation(cells, pair)
+        e = e + d.normal_deviation(pair, cells)
     gap, e_star = gaps_from_deviation(e, cells.active)
     load = np.zeros(12)
     load[5] = eps * torque

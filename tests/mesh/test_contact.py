@@ -72,7 +72,7 @@ def test_linear_tip_relief_contact_where_geometry_says():
     relief = TipRelief.from_config({"depth": "20 um", "extent": 0.3, "shape": "linear"})
     # nearly unloaded: only cells at the maximum of e (no relief, or the least relieved line) touch
     c, s, k, _ = analyse(pr, th, torque=1e-3, deviations=[relief])
-    e = relief.normal_deviation(c, pr)
+    e = relief.normal_deviation(pr, c)
     gap, e_star = gaps_from_deviation(e, c.active)
     expect = c.active & (gap < 1e-12)
     assert np.array_equal(s.in_contact, expect)
@@ -175,7 +175,7 @@ def test_solver_complementarity_and_equilibrium():
     c = cell_grid(pr, th, 20)
     V = structure_vectors(pr, mesh_frame(pr), c)
     k = ISO6336().stiffness_per_length(pr, c) * c.length
-    e = mis.normal_deviation(c, pr) + rel.normal_deviation(c, pr)
+    e = mis.normal_deviation(pr, c) + rel.normal_deviation(pr, c)
     gap, _ = gaps_from_deviation(e, c.active)
     load = np.zeros(12)
     load[5] = 200.0

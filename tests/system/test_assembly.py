@@ -70,7 +70,7 @@ def test_static_mesh_force_equals_torque_over_base_radius(name):
 
 def test_type_b_base_period_and_idler_phase():
     """Type B, errorless: both meshes share the idler, so the base period is one mesh period."""
-    from gearframe.analysis.excitation import base_period
+    from gearframe.system.excitation import base_period
 
     system = assemble(gf.load("type_b_spur"))
     assert base_period(system) == Fraction(1, 23)

@@ -149,7 +149,7 @@ class FlankWaviness(DeviationModel):
         return 2 * math.pi * self._base_radius(mesh, member) / w if w else math.inf
 
     # -- the DeviationModel interface --------------------------------------
-    def normal_deviation(self, cells: Any, mesh: Any) -> np.ndarray:
+    def normal_deviation(self, pair: Any, cells: Any) -> np.ndarray:
         amp = float(self.params["amplitude"])
         out = np.zeros(cells.xi.shape)
         if amp == 0:
@@ -157,23 +157,23 @@ class FlankWaviness(DeviationModel):
         phase = float(self.params.get("phase") or 0.0)
         lam_l = self.params.get("lead_wavelength")
         k_l = 0.0 if lam_l is None else 2 * math.pi / float(lam_l)
-        tb = math.tan(mesh.base_helix_angle)
+        tb = math.tan(pair.base_helix_angle)
         for m in self._members():
-            rb = self._base_radius(mesh, m)
-            w = self.waves(mesh, m)
+            rb = self._base_radius(pair, m)
+            w = self.waves(pair, m)
             arg = k_l * cells.z + phase
             if w:
-                zt = self._teeth(mesh, m)
+                zt = self._teeth(pair, m)
                 sigma = 1.0 if m == "pinion" else -1.0
                 rho = cells.xi if m == "pinion" else cells.p2
-                rho_p = mesh.xi_pitch if m == "pinion" else mesh.line_of_action_length - mesh.xi_pitch
+                rho_p = pair.xi_pitch if m == "pinion" else pair.line_of_action_length - pair.xi_pitch
                 tooth = cells.pinion_tooth if m == "pinion" else cells.gear_tooth
                 u = (rho - rho_p) + sigma * (tooth * (2 * math.pi * rb / zt) - cells.lead_sign * cells.z * tb)
                 arg = arg + (w / rb) * u
             out += amp * np.sin(arg)
-        return np.where(cells.active, out * math.cos(mesh.base_helix_angle), 0.0)
+        return np.where(cells.active, out * math.cos(pair.base_helix_angle), 0.0)
 
-    def periods(self, mesh: Any) -> tuple[str, ...]:
+    def periods(self, pair: Any) -> tuple[str, ...]:
         """The member(s) whose revolution the wave repeats on (none for a lead-only wave)."""
         if self.params.get("profile_wavelength") is None:
             return ()

@@ -1,0 +1,269 @@
+"""The reduced system of a model and the solver-facing :class:`~gearframe.ParametricProblem` (§4.1).
+
+X = X̄o + Φ δ (eq. 21) with Φ the retained pseudo-modes (mass-normalised) of the
+time-averaged system, giving eq. 22:
+
+    [M_φ] δ̈ + [C_φ] δ̇ + [K_φ] δ + Σ_s Δk_s(t) [G_φs] δ
+        = Σ_s Φᵀ ( Ĥ_s(t) + (Σ_i k_si δe_s(M_i) H(Δso)) V̂_ms − Δk_s(t) [G_s] X̄o ).
+
+``reduced=False`` keeps every elastic mode, which is eq. 14 with the torsional
+rigid-body mode removed by the imposed input speed (the paper's Ω_in).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..plugins.base import MemberMotion
+from ..solvers.problem import ContactModel, ParametricProblem
+from ..system.assemble import System, assemble
+from ..system.mean import MeanSystem, mean_system
+from ..system.modal import modes as system_modes
+from ..system.modal import select_modes
+
+
+@dataclass
+class ReducedSystem:
+    """The model reduced on its pseudo-modes, at unit driver speed: everything speed-independent,
+    so that a sweep only rescales time (:meth:`at_speed`)."""
+
+    system: System
+    basis: np.ndarray  # (n, m) Φ
+    mode_index: np.ndarray
+    problem: ParametricProblem  # at unit driver speed (1 rad/s)
+    inertial_force: np.ndarray | None  # (m, N) Φᵀ Ĥ_s per (rad/s)² of driver speed (eq. 11–13)
+    dte_offset: np.ndarray  # (S,) V̂_ms·X̄o [m]
+    period_revs: float  # base period in driver revolutions
+    dte_vectors: np.ndarray  # (S, m) V̂_msᵀ Φ: DTE of each mesh = dte_offset + dte_vectors · δ
+    mean: MeanSystem  # the time-averaged system and its quasi-static excitations
+    linearisation: str = "averaged"
+
+    def at_speed(self, speed: float) -> ParametricProblem:
+        """The problem at driver speed ``speed`` [rad/s] (> 0)."""
+        if not speed > 0:
+            raise InputError(f"speed must be > 0 rad/s, got {speed!r}", "speed")
+        T = self.period_revs * 2 * math.pi / speed
+        changes = {"period": T, "mesh_frequencies": self.problem.mesh_frequencies * speed}
+        if self.inertial_force is not None:
+            extra = speed**2 * self.inertial_force
+            changes["force"] = self.problem.force + extra
+            if self.problem.contact is not None:
+                c = self.problem.contact
+                changes["contact"] = dataclasses.replace(c, structural_force=c.structural_force + extra)
+        return dataclasses.replace(self.problem, **changes)
+
+
+def _damping(spec, n_modes: int, override) -> np.ndarray:
+    z = spec.damping.modal if override is None else override
+    z = np.atleast_1d(np.asarray(z, dtype=float))
+    if z.size == 1:
+        return np.full(n_modes, float(z[0]))
+    if z.size < n_modes:
+        raise InputError(f"{z.size} modal damping factors for {n_modes} modes", "damping.modal")
+    return z[:n_modes]
+
+
+def reduced_system(model, *, modes: int | None = None, reduced: bool = True, damping=None,
+                   selection: str = "strain_energy", contact: bool = False,
+                   linearisation: str = "averaged") -> ReducedSystem:
+    """Assemble, analyse and reduce once; cached per options on the system.
+
+    ``modes``: pseudo-modes kept (default: the model's ``[solver] modes``);
+    ``reduced=False`` keeps every elastic mode; ``damping``: modal factor(s)
+    (default: the model's ``[damping] modal``); ``selection``: pseudo-modes by
+    strain energy (paper) or lowest frequency; ``contact``: also build the
+    :class:`~gearframe.solvers.ContactModel` of the cells.
+
+    ``linearisation="averaged"`` is the paper's eq. 14–17: each mesh varies as
+    Δk_s(t) [G_s] with the averaged structure vector V_ms (eq. 8).
+    ``"cells"`` keeps the whole quasi-static cell stiffness Σ_i k_si H(Δso) V_i V_iᵀ
+    (eq. 10 with the contact set of eq. 18), so the time-varying rocking moments
+    at the gear centres are kept too; its fluctuation is written as a few
+    components a_r(t) [B_r] (a proper orthogonal decomposition, exact to 1e-9).
+    """
+    if linearisation not in ("averaged", "cells"):
+        raise InputError(f"linearisation must be 'averaged' or 'cells', got {linearisation!r}", "linearisation")
+    system = assemble(model)
+    key = ("reduced", modes, reduced, None if damping is None else tuple(np.atleast_1d(damping)),
+           selection, contact, linearisation)
+    if key in system._cache:
+        return system._cache[key]
+    spec = system.model.spec
+    if not system.meshes:
+        raise InputError("the model has no mesh: nothing to excite", f"{system.model.source}: meshes")
+    ms = mean_system(system)
+    exc = ms.excitations
+    md = system_modes(system)
+    n_el = int((~md.rigid_body).sum())
+    m_req = spec.solver.modes if modes is None else int(modes)
+    if m_req < 1:
+        raise InputError("modes must be >= 1", "modes")
+    if reduced:
+        idx = select_modes(system, min(m_req, n_el), by=selection)
+    else:
+        idx = np.flatnonzero(~md.rigid_body)
+    Phi = md.shapes[:, idx]
+    m = Phi.shape[1]
+    w = 2 * np.pi * md.frequency[idx]
+    zeta = _damping(spec, m, damping)
+    mass = np.eye(m)
+    stiff = np.diag(w**2)
+    damp = np.diag(2 * zeta * w)
+    G_phi = np.einsum("ni,snm,mj->sij", Phi, ms.mesh_matrices, Phi)
+    dk = np.array([e.stiffness_variation for e in exc.meshes])  # (S, N)
+    devf = np.array([e.deviation_force for e in exc.meshes])  # (S, N)
+    # eq. 22 right-hand side (the inertial Ĥ_s of eccentricities is added per speed)
+    VPhi = ms.mesh_vectors @ Phi  # (S, m)
+    GX = np.einsum("snm,m->sn", ms.mesh_matrices, ms.static)  # (S, n)
+    force = VPhi.T @ devf - np.einsum("ni,sn,sj->ij", Phi, GX, dk)
+    N = dk.shape[1]
+    mesh_freq = np.array([me.order for me in system.meshes]) / (2 * np.pi)  # Hz per rad/s
+    period_revs = float(exc.base_period)
+    ecc = _sum(_deviation_inertial_force(system, exc, Phi), _kinematic_inertial_force(system, exc, Phi))
+    contact_model = None
+    if contact:
+        contact_model = ContactModel(
+            cell_vectors=[np.einsum("jck,kn->jcn", e.cell_vectors, Phi[me.dofs]) for me, e in
+                          zip(system.meshes, exc.meshes)],
+            cell_stiffness=[e.cell_stiffness for e in exc.meshes],
+            cell_offset=[np.einsum("jck,k->jc", e.cell_vectors, ms.static[me.dofs]) - e.cell_gap
+                         for me, e in zip(system.meshes, exc.meshes)],
+            structural_stiffness=Phi.T @ system.structural_stiffness @ Phi,
+            structural_force=np.repeat((Phi.T @ (ms.mesh_vectors.T @ (ms.mean_stiffness * (ms.mesh_vectors
+                                         @ ms.static))))[:, None], N, axis=1),
+        )
+    dte_vectors = VPhi
+    if linearisation == "cells":
+        G_phi, dk, force, mesh_freq = _cell_linearisation(system, ms, Phi, VPhi, mesh_freq)
+        dte_vectors = None
+    prob = ParametricProblem(
+        mass=mass, damping=damp, stiffness=stiff, mesh_matrices=G_phi, stiffness_variation=dk,
+        force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=dte_vectors,
+        contact=contact_model,
+    )
+    b = ReducedSystem(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi, ms,
+                       linearisation)
+    system._cache[key] = b
+    return b
+
+
+def _cell_linearisation(system: System, ms, Phi: np.ndarray, VPhi: np.ndarray, mesh_freq: np.ndarray):
+    """Mesh terms of the "cells" linearisation in modal coordinates (see :func:`builder`).
+
+    With K̄ = Kc + Σ k_ms V̂_ms V̂_msᵀ (whose modes Φ are the basis) and the cell
+    stiffness K_s(t) = Σ_i k_si H(Δso) V_i V_iᵀ, the equation is exactly
+    (K̄ + Σ_s ΔK_s(t)) X = Fo + Σ_s Σ_i k_si H δe_si V_i with ΔK_s = K_s − k_ms V̂ V̂ᵀ;
+    X = X̄o + Φδ gives the force Φᵀ Σ_s [Σ_i k H (δe_i − V_i·X̄o) V_i + k_ms (V̂·X̄o) V̂].
+    Each ΔK_s^φ(t) (N, m, m) is decomposed by an SVD into a_r(t) B_r.
+    """
+    exc = ms.excitations
+    N = exc.angle.size
+    m = Phi.shape[1]
+    mats, amps, freqs = [], [], []
+    force = np.zeros((m, N))
+    for s, (me, e) in enumerate(zip(system.meshes, exc.meshes)):
+        kH = e.cell_stiffness * e.in_contact  # (N, C)
+        V = e.cell_vectors  # (N, C, 12)
+        Vm = ms.mesh_vectors[s, me.dofs]  # V̂_ms on the pair's 12 dofs
+        # ΔK_s(t) on the pair's 12 dofs: a rank-≤78 family, decomposed where it is small
+        dK = (V * kH[..., None]).transpose(0, 2, 1) @ V - ms.mean_stiffness[s] * np.outer(Vm, Vm)
+        Ps = Phi[me.dofs]  # (12, m)
+        x0 = ms.static[me.dofs]
+        vx = V @ x0  # V_i·X̄o, (N, C)
+        force += Ps.T @ np.einsum("jc,jck->kj", kH * (e.cell_gap - vx), V)
+        force += ms.mean_stiffness[s] * (Vm @ x0) * VPhi[s][:, None]
+        A = dK.reshape(N, 144)
+        lam, vec = np.linalg.eigh(A.T @ A)  # POD through the 144×144 Gram matrix (N ≫ 144)
+        keep = lam > 1e-18 * max(lam[-1], 1e-300)  # singular values above 1e-9 of the largest
+        B = vec[:, keep].T.reshape(-1, 12, 12)
+        B = 0.5 * (B + B.transpose(0, 2, 1))
+        mats.append(np.einsum("km,rkl,ln->rmn", Ps, B, Ps))
+        amps.append((A @ vec[:, keep]).T)
+        freqs.append(np.full(int(keep.sum()), mesh_freq[s]))
+    return np.concatenate(mats), np.concatenate(amps), force, np.concatenate(freqs)
+
+
+def _sum(a, b):
+    if a is None:
+        return b
+    return a if b is None else a + b
+
+
+def downstream_rotation(system: System, mesh_index: int) -> np.ndarray:
+    """Rigid rotation (n,) of everything driven through mesh ``mesh_index``, per unit gear rotation."""
+    spec = system.model.spec
+    gears = {g.name: g for g in spec.gears}
+    me = system.meshes[mesh_index]
+    start = gears[me.gear].shaft
+    down, todo = set(), [start]
+    while todo:
+        sh = todo.pop()
+        if sh in down:
+            continue
+        down.add(sh)
+        todo.extend(gears[m.gear].shaft for m in spec.meshes if gears[m.pinion].shaft == sh)
+    ref = float(system.kin.speed_ratio[start])
+    r = np.zeros(system.n)
+    for i, (sh, comp) in enumerate(zip(system.dofs.shaft, system.dofs.component)):
+        base = sh.split(".")[0]
+        if comp == "rz" and base in down:
+            r[i] = float(system.kin.speed_ratio[base]) / ref
+    return r
+
+
+def _kinematic_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarray | None:
+    """Inertial excitation of the rigid-body kinematics with deviations (eq. 1, 3, 13).
+
+    With Ω_in imposed, eq. 1 makes the driven side of mesh s turn by
+    δθ_g = −ε_s e_s(M*)/(Rb_gs cos β_bs) beyond the perfect kinematics; the
+    state of reference then accelerates, and −[M] r_s δθ̈_g (the I_o Ω̇ terms of
+    eq. 13, extended to every inertia driven through the mesh) loads the
+    structure. In the angle domain δθ̈ = Ω_in² d²δθ/dφ²: spectral second
+    derivative over the base period, limited to n_f = 10 times the highest
+    mesh order like the ISM filter. Returned per (rad/s)² of driver speed.
+    """
+    total = None
+    N = exc.angle.size
+    k = np.fft.rfftfreq(N, d=1.0 / N)  # harmonics of the base period
+    order = k / float(exc.base_period)  # per driver revolution = per rad of φ / (2π)·2π
+    fmax = 10 * max(me.order for me in system.meshes)
+    for s, (me, ex) in enumerate(zip(system.meshes, exc.meshes)):
+        e_star = ex.te_no_load
+        if not np.any(np.abs(e_star - e_star.mean()) > 1e-15):
+            continue
+        dtheta = -me.rotation_sign * e_star / (me.pair.base_radius_gear * np.cos(me.pair.base_helix_angle))
+        spec = np.fft.rfft(dtheta)
+        spec = np.where(order <= fmax, spec * -(order**2), 0.0)  # d²/dφ², φ in rad
+        acc = np.fft.irfft(spec, n=N)  # δθ̈ / Ω_in²
+        r = downstream_rotation(system, s)
+        h = -(system.mass @ r)[:, None] * acc[None, :]  # (n, N)
+        part = Phi.T @ h
+        total = part if total is None else total + part
+    return total
+
+
+def _deviation_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarray | None:
+    """Σ Φᵀ Ĥ of every deviation's :meth:`~gearframe.plugins.DeviationModel.inertial_force`
+    (eq. 13, e.g. an eccentric member's m e Ω²), per (rad/s)² of driver speed."""
+    gears = {g.name: g for g in system.model.spec.gears}
+    total = None
+    for me in system.meshes:
+        for role, gname in (("pinion", me.pinion), ("gear", me.gear)):
+            g = gears[gname]
+            ratio = float(system.kin.speed_ratio[g.shaft])
+            mass, ip, idia = system.gear_inertia[gname]
+            member = MemberMotion(role, gname, mass, ip, idia, ratio, ratio * exc.angle)
+            for dev in me.deviations:
+                h = dev.inertial_force(me.pair, member)
+                if h is None:
+                    continue
+                f = np.zeros((system.n, exc.angle.size))
+                f[system.dofs.node_dofs(g.shaft, g.node)] = h
+                part = Phi.T @ f
+                total = part if total is None else total + part
+    return total

@@ -1,0 +1,162 @@
+"""Quasi-static excitations of every mesh over the system base period (§3.3, §4.2).
+
+At each driver angle of the base period, each stage is isolated on its
+supports (the rest of the system statically condensed onto its 12 dofs, the
+other meshes at their mean stiffness: Fig. 5) and its static contact problem
+is solved with only the cells in compression kept (eq. 5). That yields, per
+mesh and driver angle: Σ k_si H(Δso) (eq. 19, the mesh stiffness), Σ k_si δe_s
+H(Δso) (eq. 20, the deviation force), Ncs (eq. 18), the TE under load, the
+average structure vector V_ms (eq. 8) and the mean stiffness k_ms (eq. 15).
+
+Everything is a function of the driver angle, not of time: it is computed
+once per model and reused at every speed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from ..mesh.cells import cell_grid
+from ..mesh.contact import gaps_from_deviation, solve_contact
+from ..mesh.structure import structure_vectors
+from .static import condensed_support, static_load
+
+
+@dataclass
+class MeshExcitation:
+    """Excitation functions of one mesh over the base period (driver angle samples)."""
+
+    name: str
+    mesh_stiffness: np.ndarray  # (N,) Σ k_si H(Δso) [N/m], eq. 19
+    deviation_force: np.ndarray  # (N,) Σ k_si δe_s H(Δso) [N], eq. 20
+    contact_cells: np.ndarray  # (N,) Ncs, eq. 18
+    te_under_load: np.ndarray  # (N,) [m]
+    te_no_load: np.ndarray  # (N,) e_s(M*) [m]
+    nominal_stiffness: np.ndarray  # (N,) Σ k_si over the whole nominal contact [N/m]
+    min_deflection: np.ndarray  # (N,) min Δso over cells in contact [m]
+    max_deflection: np.ndarray  # (N,) max Δso [m]
+    average_vector: np.ndarray  # (12,) V_ms, eq. 8
+    mean_stiffness: float  # k_ms, eq. 15 [N/m]
+    contact_index: float  # ℓ of §3.3
+    pinion_angle: np.ndarray  # (N,) [rad]
+    cell_vectors: np.ndarray = field(repr=False, default=None)  # (N, C, 12)
+    cell_stiffness: np.ndarray = field(repr=False, default=None)  # (N, C) nominal k_si
+    cell_gap: np.ndarray = field(repr=False, default=None)  # (N, C) δe_s
+    in_contact: np.ndarray = field(repr=False, default=None)  # (N, C) H(Δso), eq. 18
+
+    @property
+    def stiffness_variation(self) -> np.ndarray:
+        """Δk_s(t) = Σ k_si H − k_ms (eq. 15)."""
+        return self.mesh_stiffness - self.mean_stiffness
+
+
+@dataclass
+class Excitations:
+    base_period: Fraction  # in driver revolutions
+    angle: np.ndarray  # (N,) driver rotation angle [rad]
+    meshes: list[MeshExcitation]
+    mesh_periods: list[Fraction]  # mesh periods in driver revolutions
+
+
+def base_period(system) -> Fraction:
+    """Least common period (driver revolutions) of all meshes, and of the member
+    rotations that carry pitch errors or eccentricities (§3.3, §4.2)."""
+    periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
+    spec = system.model.spec
+    gears = {g.name: g for g in spec.gears}
+    for me in system.meshes:
+        for dev in me.deviations:
+            for member in dev.periods(me.pair):
+                gname = me.pinion if member == "pinion" else me.gear
+                r = abs(system.kin.speed_ratio[gears[gname].shaft])
+                periods.append(Fraction(1) / r)
+    if not periods:
+        return Fraction(1)
+    out = periods[0]
+    for p in periods[1:]:
+        out = Fraction(math.lcm(out.numerator, p.numerator), math.gcd(out.denominator, p.denominator))
+    return out
+
+
+def sample_count(system, period: Fraction) -> int:
+    """Samples over the base period: ``samples_per_mesh_period`` on the fastest mesh."""
+    spm = system.model.spec.solver.samples_per_mesh_period
+    if not system.meshes:
+        return spm
+    n_periods = max(float(period * Fraction(me.order).limit_denominator(10**9)) for me in system.meshes)
+    return int(round(spm * n_periods))
+
+
+def _mesh_cells(me, pinion_angle):
+    cells = cell_grid(me.pair, pinion_angle, cells=me.cells, rotation_sign=me.rotation_sign)
+    V = structure_vectors(me.pair, me.frame, cells)
+    kpl = me.stiffness.stiffness_per_length(me.pair, cells)
+    k = np.where(cells.active, kpl * cells.length, 0.0)
+    e = np.zeros_like(k)
+    for dev in me.deviations:
+        e = e + dev.normal_deviation(me.pair, cells)
+    gap, e_star = gaps_from_deviation(e, cells.active)
+    return cells, V, k, gap, e_star
+
+
+def _expand(vec12: np.ndarray, dofs: np.ndarray, n: int) -> np.ndarray:
+    out = np.zeros(n)
+    out[dofs] = vec12
+    return out
+
+
+def compute_excitations(system, samples: int | None = None) -> Excitations:
+    """Run the quasi-static contact analysis of every mesh (cached on the system)."""
+    key = ("excitations", samples)
+    if key in system._cache:
+        return system._cache[key]
+    T = base_period(system)
+    N = samples or sample_count(system, T)
+    angle = 2 * math.pi * float(T) * np.arange(N) / N
+    n = system.n
+    data = []
+    for me in system.meshes:
+        th = me.pinion_speed_ratio * angle - me.phase
+        data.append((me, th, *_mesh_cells(me, th)))
+    # nominal mean mesh terms (geometry only) for the supports of the other stages
+    nominal = []
+    for me, _th, _cells, V, k, _gap, _e in data:
+        w = k.sum()
+        v_nom = (V * k[..., None]).sum(axis=(0, 1)) / w if w > 0 else np.zeros(12)
+        nominal.append((k.sum(axis=1).mean(), _expand(v_nom, me.dofs, n)))
+    F0 = static_load(system)
+    out = []
+    for s, (me, th, _cells, V, k, gap, e_star) in enumerate(data):
+        K = system.structural_stiffness.copy()
+        for r, (km, v) in enumerate(nominal):
+            if r != s:
+                K += km * np.outer(v, v)
+        Ksup, Fsup = condensed_support(system, K, me.dofs, F0)
+        sol = solve_contact(Ksup, V, k, gap, Fsup)
+        H = sol.in_contact
+        ncells = H.sum(axis=1)
+        # eq. 8: time average of the mean structure vector over the contacting cells
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean_v = (V * H[..., None]).sum(axis=1) / np.maximum(ncells, 1)[:, None]
+        v_ms = mean_v[ncells > 0].mean(axis=0) if np.any(ncells > 0) else V[0].mean(axis=0)
+        ks = sol.mesh_stiffness
+        km = float(ks.mean())
+        nominal_k = k.sum(axis=1)
+        defl = np.where(H, sol.deflection, np.inf)
+        out.append(MeshExcitation(
+            name=me.name, mesh_stiffness=ks, deviation_force=sol.deviation_force,
+            contact_cells=ncells.astype(float), te_under_load=sol.te_under_load, te_no_load=e_star,
+            nominal_stiffness=nominal_k, min_deflection=np.where(ncells > 0, defl.min(axis=1), 0.0),
+            max_deflection=np.where(ncells > 0, np.where(H, sol.deflection, -np.inf).max(axis=1), 0.0),
+            average_vector=v_ms, mean_stiffness=km,
+            contact_index=float(km / nominal_k.mean()) if nominal_k.mean() > 0 else 0.0,
+            pinion_angle=th, cell_vectors=V, cell_stiffness=k, cell_gap=gap, in_contact=H,
+        ))
+    periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
+    exc = Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)
+    system._cache[key] = exc
+    return exc
