@@ -19,16 +19,16 @@ BUILD_OPTIONS = ("modes", "reduced", "damping", "selection", "linearisation")
 
 @dataclass(frozen=True)
 class RunOptions:
-    """A solver name, its options (model ``[solver]`` table overridden by the call) and the build keywords."""
+    """A solver (its name and class), its options (the model's ``[solver]`` table overridden by the
+    call) and the keywords of the reduced system."""
 
     solver: str
+    solver_class: type
     solver_options: dict[str, Any] = field(default_factory=dict)
     build: dict[str, Any] = field(default_factory=dict)
 
     def solver_instance(self):
-        from .. import solvers
-
-        return solvers.get(self.solver)
+        return self.solver_class()
 
     def reduced_system(self, model):
         """The (cached) reduced system of ``model`` these options ask for."""
@@ -37,16 +37,20 @@ class RunOptions:
         return reduced_system(model, **self.build)
 
 
-def split_options(model, solver: str | None = None, opts: Mapping[str, Any] | None = None) -> RunOptions:
-    """Split ``opts`` of a run on ``model`` into solver options and build keywords (``contact`` included)."""
-    from .. import solvers
+def split_options(model, solver: str | type | None = None, opts: Mapping[str, Any] | None = None) -> RunOptions:
+    """Split ``opts`` of a run on ``model`` into solver options and build keywords (``contact`` included).
+
+    ``solver``: a registered name, a :class:`~gearframe.plugins.Solver` subclass or None (the
+    model's ``[solver] name``). Unknown or invalid solver options raise :class:`~gearframe.InputError`.
+    """
+    from .. import plugins
 
     opts = dict(opts or {})
     spec = model.spec
-    name = solver or spec.solver.name
-    slv = solvers.get(name)
+    cls = plugins.get("solvers", solver or spec.solver.name)
+    slv = cls()
     solver_opts = {**spec.solver.options(), **{k: v for k, v in opts.items() if k not in BUILD_OPTIONS}}
     build = {k: opts[k] for k in BUILD_OPTIONS if opts.get(k) is not None}
     checked = slv.validate_parameters(solver_opts, f"solver {slv.name}")
     build["contact"] = bool(slv.wants_contact_model(checked))
-    return RunOptions(name, solver_opts, build)
+    return RunOptions(cls.name or cls.__name__, cls, solver_opts, build)

@@ -13,7 +13,7 @@ import gearframe as gf
 import gearframe.plugins as reg
 from gearframe.plugins import DeviationModel, Param, Solver, StiffnessModel
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _declared_builtins() -> dict[str, dict[str, str]]:
