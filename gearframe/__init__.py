@@ -11,15 +11,15 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from . import plugins
-from .errors import InputError, SolverError
-from .units import Q_, ureg
+from .errors import InputError, SolverError, SolverWarning
+from .units import Q_, dequantify, quantify, ureg
 
 try:
     __version__ = version("gearframe")
 except PackageNotFoundError:  # pragma: no cover
     __version__ = "0+unknown"
 
-__all__ = ["InputError", "SolverError", "Q_", "ureg", "plugins", "solvers", "load", "mesh_report", "modal",
+__all__ = ["InputError", "SolverError", "SolverWarning", "Q_", "ureg", "quantify", "dequantify", "plugins", "solvers", "load", "mesh_report", "modal",
            "quasi_static", "run", "sweep", "ParametricProblem", "Model", "__version__"]
 
 

@@ -9,6 +9,7 @@ import xarray as xr
 
 from .analysis.run import run
 from .model import Model, load
+from .results.descriptions import describe
 from .system.assemble import assemble
 from .system.excitation import compute_excitations
 from .system.mean import mean_system
@@ -93,7 +94,7 @@ def modal(model, n_modes: int | None = None) -> xr.Dataset:
         coords={"mode": np.arange(m), "mesh": [me.name for me in system.meshes], **system.dofs.coords()},
         attrs=provenance(model),
     )
-    return ds
+    return describe(ds)
 
 
 def quasi_static(model, samples: int | None = None) -> xr.Dataset:
@@ -126,4 +127,5 @@ def quasi_static(model, samples: int | None = None) -> xr.Dataset:
         },
         attrs={**provenance(model), "base_period_revolutions": float(exc.base_period)},
     )
-    return ds
+    return describe(ds)
+

@@ -34,7 +34,9 @@ class InputError(ValueError):
 
 
 class SolverError(RuntimeError):
-    """A solver failed for a reason other than user input (reported, not silent)."""
+    """A solver broke its contract (e.g. a solution of the wrong shape): a bug of the solver,
+    not of the input, raised by ``gf.run`` naming the solver. A solver that merely did not
+    converge or found an unstable orbit returns that in its Solution instead."""
 
 
 def suggest(name: str, choices: Iterable[str]) -> str:

@@ -134,3 +134,17 @@ def test_plain_pint_xarray_accessor_understands_attrs():
     ds = xr.Dataset({"te": (("angle",), [1e-6, 2e-6], unit_attrs("m"))})
     q = ds.pint.quantify(unit_registry=gf.ureg)
     assert str(q["te"].pint.to("um").pint.units) in ("µm", "um", "micrometer")
+
+
+def test_public_exports():
+    """gf.quantify / gf.dequantify use the one registry; gf.SolverWarning is what gf.run warns with."""
+    import numpy as np
+    import xarray as xr
+
+    import gearframe as gf
+
+    ds = xr.Dataset({"x": ("i", np.array([1.0, 2.0]), {"units": "mm"})})
+    q = gf.quantify(ds)
+    assert q.x.data.units == gf.ureg.mm and float(q.x.data[1].to("m").magnitude) == 0.002
+    assert gf.dequantify(q).x.attrs["units"] in ("mm", "millimeter")
+    assert issubclass(gf.SolverWarning, RuntimeWarning) and "SolverWarning" in gf.__all__

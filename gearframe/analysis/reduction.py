@@ -38,16 +38,21 @@ class ReducedSystem:
     problem: ParametricProblem  # at unit driver speed (1 rad/s)
     inertial_force: np.ndarray | None  # (m, N) Φᵀ Ĥ_s per (rad/s)² of driver speed (eq. 11–13)
     dte_offset: np.ndarray  # (S,) V̂_ms·X̄o [m]
-    period_revs: float  # base period in driver revolutions
+    base_period_revolutions: float  # base period in driver revolutions
     dte_vectors: np.ndarray  # (S, m) V̂_msᵀ Φ: DTE of each mesh = dte_offset + dte_vectors · δ
     mean: MeanSystem  # the time-averaged system and its quasi-static excitations
     linearisation: str = "averaged"
+
+    @property
+    def period_revs(self) -> float:
+        """Old name of :attr:`base_period_revolutions`."""
+        return self.base_period_revolutions
 
     def at_speed(self, speed: float) -> ParametricProblem:
         """The problem at driver speed ``speed`` [rad/s] (> 0)."""
         if not speed > 0:
             raise InputError(f"speed must be > 0 rad/s, got {speed!r}", "speed")
-        T = self.period_revs * 2 * math.pi / speed
+        T = self.base_period_revolutions * 2 * math.pi / speed
         changes = {"period": T, "mesh_frequencies": self.problem.mesh_frequencies * speed}
         if self.inertial_force is not None:
             extra = speed**2 * self.inertial_force

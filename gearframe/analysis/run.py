@@ -9,6 +9,7 @@ import xarray as xr
 
 from ..errors import InputError
 from ..model import load
+from ..results.descriptions import describe
 from ..units import to_si_array, unit_attrs
 from .options import BUILD_OPTIONS, split_options
 
@@ -89,10 +90,26 @@ def _solve_all(slv, problems, options, progress):
     from ..plugins.base import Solver
 
     if not progress or len(problems) < 2 or type(slv).solve_batch is not Solver.solve_batch:
-        return slv.solve_batch(problems, **options)
-    from tqdm.auto import tqdm
+        sols = slv.solve_batch(problems, **options)
+    else:
+        from tqdm.auto import tqdm
 
-    return [slv.solve(p, **options) for p in tqdm(problems, desc=f"{slv.name}", unit="speed")]
+        sols = [slv.solve(p, **options) for p in tqdm(problems, desc=f"{slv.name}", unit="speed")]
+    _check_solutions(slv, problems, sols)
+    return sols
+
+
+def _check_solutions(slv, problems, sols) -> None:
+    """A solution per problem, each (n, N) like its problem's force: else the solver is at fault."""
+    from ..errors import SolverError
+
+    if len(sols) != len(problems):
+        raise SolverError(f"solver {slv.name!r} returned {len(sols)} solutions for {len(problems)} problems")
+    for i, (p, s) in enumerate(zip(problems, sols)):
+        shape = np.shape(getattr(s, "response", None))
+        if shape != p.force.shape:
+            raise SolverError(f"solver {slv.name!r}: solution {i} has a response of shape {shape}, "
+                              f"expected {p.force.shape} (dofs × samples of the problem)")
 
 
 def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options: dict) -> xr.Dataset:
@@ -107,7 +124,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     dte = b.dte_offset[None, :, None] + np.einsum("sm,pmn->psn", b.dte_vectors, delta)
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
-    orders_all = np.arange(spec_full.shape[-1]) / b.period_revs
+    orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions
     max_order = 10 * max(me.order for me in system.meshes)  # n_f = 10 (§4.3)
     keep = orders_all <= max_order + 1e-9
     orders = orders_all[keep]
@@ -174,7 +191,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "solver_options": repr(dict(sorted(options.items()))),
             "modes": int(b.basis.shape[1]),
             "linearisation": b.linearisation,
-            "base_period_revolutions": float(b.period_revs),
+            "base_period_revolutions": float(b.base_period_revolutions),
         },
     )
-    return ds
+    return describe(ds)

@@ -80,7 +80,8 @@ def dominant_order(ds: xr.Dataset, mesh: Any = 0) -> xr.DataArray:
 
 
 def campbell(modal: xr.Dataset, data: xr.Dataset | None = None, *, speed: Any = None, mesh_order: Any = None,
-             harmonics: int = 3, energy_threshold: float = 0.0) -> xr.Dataset:
+             harmonics: int = 3, strain_energy_threshold: float = 0.0,
+             energy_threshold: float | None = None) -> xr.Dataset:
     """Campbell / interference-diagram data.
 
     ``modal`` is ``gf.modal(model)``; speeds and mesh orders come from a
@@ -93,8 +94,15 @@ def campbell(modal: xr.Dataset, data: xr.Dataset | None = None, *, speed: Any = 
     tooth critical speeds ``critical_speed(harmonic, mode, mesh)`` =
     2π f_α / (h × order_s) [rad/s] (Ω where the h-th mesh harmonic meets mode
     α). ``significant(mode, mesh)`` flags modes with a mesh strain-energy
-    share ≥ ``energy_threshold``.
+    share ≥ ``strain_energy_threshold`` (``energy_threshold`` is its old name,
+    deprecated: the ISM's option of that name is a spectral share).
     """
+    if energy_threshold is not None:
+        import warnings
+
+        warnings.warn("campbell(energy_threshold=) is now strain_energy_threshold=", DeprecationWarning,
+                      stacklevel=2)
+        strain_energy_threshold = energy_threshold
     if data is not None:
         sp = data["speed"].values
         orders = np.atleast_1d(data["mesh_order"].values).astype(float)
@@ -121,8 +129,8 @@ def campbell(modal: xr.Dataset, data: xr.Dataset | None = None, *, speed: Any = 
                                      unit_attrs("Hz", "mesh-order line h x order x speed / 2 pi")),
             "critical_speed": (("harmonic", "mode", "mesh"), crit,
                                unit_attrs("rad/s", "tooth critical speed 2 pi f / (h x order)")),
-            "significant": (("mode", "mesh"), sef >= energy_threshold,
-                            {"long_name": f"strain-energy share >= {energy_threshold}"}),
+            "significant": (("mode", "mesh"), sef >= strain_energy_threshold,
+                            {"long_name": f"strain-energy share >= {strain_energy_threshold}"}),
         },
         coords={
             "mode": ("mode", el["mode"].values if "mode" in el.coords else np.arange(fn.size)),

@@ -48,17 +48,24 @@ def critical_speed_summary(ds: xr.Dataset, peaks: xr.Dataset, campbell: xr.Datas
 
 def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "results.zarr", solver: str | None = None,
                  scheduler: Any = None, plots: str | os.PathLike | None = None, progress: bool = True,
-                 modes: int | None = None, *, print_summary: bool = True, energy_threshold: float = 0.05,
-                 ) -> xr.Dataset:
+                 modes: int | None = None, *, print_summary: bool = True, strain_energy_threshold: float = 0.05,
+                 energy_threshold: float | None = None) -> xr.Dataset:
     """Run (or resume) a sweep into the zarr store ``out``, write ``sf_te.html``/``sf_te.png`` and print peaks.
 
     ``speeds``: driver speeds (rad/s or a quantity; None: the model's
     ``operation.speed``); ``plots``: folder for the figures (default: the
     folder of ``out``); ``modes``: retained modes (default: the model's).
     The summary lists, per mesh, the SF(TE) peaks with the nearest tooth
-    critical speed 2π f / order of a mode with ≥ ``energy_threshold`` mesh
-    strain energy. Returns the (lazy, store-backed) sweep dataset.
+    critical speed 2π f / order of a mode with ≥ ``strain_energy_threshold`` mesh
+    strain energy (``energy_threshold``: its deprecated old name). Returns the
+    (lazy, store-backed) sweep dataset.
     """
+    if energy_threshold is not None:
+        import warnings
+
+        warnings.warn("sweep_report(energy_threshold=) is now strain_energy_threshold=", DeprecationWarning,
+                      stacklevel=2)
+        strain_energy_threshold = energy_threshold
     from .. import api
     from ..analysis.sweep import sweep
     from ..model import load
@@ -75,7 +82,7 @@ def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "resul
     ds = ds.load()
     peaks = pp.find_critical_speeds(ds)
     try:
-        cb = pp.campbell(api.modal(model), ds, energy_threshold=energy_threshold)
+        cb = pp.campbell(api.modal(model), ds, strain_energy_threshold=strain_energy_threshold)
     except Exception:  # pragma: no cover - the summary stays useful without the modal hint
         cb = None
     folder = Path(plots) if plots is not None else out.parent

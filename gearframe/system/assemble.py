@@ -72,7 +72,13 @@ class System:
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
+    def n_dof(self) -> int:
+        """Number of dofs (the name ParametricProblem uses too)."""
+        return len(self.dofs)
+
+    @property
     def n(self) -> int:
+        """Short for :attr:`n_dof`."""
         return len(self.dofs)
 
     def summary(self) -> str:

@@ -39,3 +39,16 @@ def test_cells_equals_averaged_for_spur_single_stage_to_a_few_percent():
 def test_unknown_linearisation_is_an_input_error():
     with pytest.raises(gf.InputError, match="linearisation"):
         gf.run("single_stage_spur", [300.0], linearisation="exact")
+
+
+def test_a_solver_that_breaks_its_contract_raises_solver_error():
+    from gearframe.plugins import Solution, Solver
+
+    class Broken(Solver):
+        name = "test_broken"
+
+        def _solve(self, problem, **options):
+            return Solution(np.zeros((1, 3)), True, 1)
+
+    with pytest.raises(gf.SolverError, match=r"test_broken.*shape \(1, 3\)"):
+        gf.run("single_stage_spur", [100.0], solver=Broken, modes=4)

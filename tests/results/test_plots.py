@@ -22,7 +22,7 @@ def test_every_helper_builds(ds):
 
     modal = gf.modal("single_stage_spur")
     objs = [plots.sf_te_plot(ds), plots.order_spectrum_plot(ds, 600), plots.frequency_spectrum_plot(ds, 600),
-            plots.waterfall_plot(ds), plots.campbell_plot(pp.campbell(modal, ds, energy_threshold=0.05)),
+            plots.waterfall_plot(ds), plots.campbell_plot(pp.campbell(modal, ds, strain_energy_threshold=0.05)),
             plots.critical_speeds_plot(ds), plots.compare_plot(pp.compare(ds, ds), ("a", "b"))]
     for o in objs:
         assert isinstance(o, hv.core.dimension.ViewableElement | hv.Layout | hv.Overlay)

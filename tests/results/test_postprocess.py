@@ -77,7 +77,7 @@ def test_campbell_tooth_critical_speeds():
                         "strain_energy_fraction": (("mode", "mesh"), [[0.0], [0.02], [0.6]]),
                         "rigid_body": ("mode", [True, False, False])},
                        coords={"mode": [0, 1, 2], "mesh": ["stage1"]})
-    cb = pp.campbell(modal, speed=np.linspace(10, 1600, 50), mesh_order=[27.0], harmonics=2, energy_threshold=0.1)
+    cb = pp.campbell(modal, speed=np.linspace(10, 1600, 50), mesh_order=[27.0], harmonics=2, strain_energy_threshold=0.1)
     assert cb.sizes["mode"] == 2  # rigid-body mode dropped
     np.testing.assert_allclose(cb["critical_speed"].sel(harmonic=1, mesh="stage1").values,
                                2 * np.pi * np.array([1000.0, 3000.0]) / 27.0, rtol=1e-14)

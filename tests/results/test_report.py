@@ -29,3 +29,21 @@ def test_cli_sweep_catalog_name(tmp_path, capsys):
     rc = main(["sweep", "type_a_spur", "--speed", "100:1600:24", "--out", str(out), "--no-progress"])
     assert rc == 2
     assert "another store path" in capsys.readouterr().err
+
+
+def test_every_variable_has_a_descriptive_long_name_and_a_reference():
+    """Run and quasi-static datasets: ``long_name`` says what a variable is (not a bare
+    equation number) and ``reference`` where it comes from."""
+    import re
+
+    import gearframe as gf
+
+    model = gf.load("single_stage_spur")
+    for ds in (gf.quasi_static(model), gf.run(model, [100.0], modes=6, stability=False)):
+        for name in ds.variables:
+            if name in ("mesh", "pair_dof", "pinion", "gear"):
+                continue  # labels
+            attrs = ds[name].attrs
+            assert attrs.get("reference"), name
+            assert len(attrs.get("long_name", "")) > 12 and not re.fullmatch(r"(eq\. ?[\d-]+|e_s\(M\*\)|V_ms)",
+                                                                             attrs["long_name"]), name
