@@ -22,7 +22,7 @@ import xarray as xr
 
 from ..errors import InputError
 
-__all__ = ["save", "load_results"]
+__all__ = ["save", "load_results", "store_status"]
 
 _TAG = "gearframe_complex"
 _MARKER = "chunk_done"
@@ -147,3 +147,114 @@ def load_results(path: str | os.PathLike, *, lazy: bool = True) -> xr.Dataset:
     ds.attrs.pop("gearframe_store", None)
     ds = _join_complex(ds)
     return ds if lazy else ds.load()
+
+
+# --------------------------------------------------------------------------- sweep stores
+# A sweep store (``gf.sweep(..., store="path.zarr")``) is initialised once (metadata,
+# coordinates, a boolean ``chunk_done(*params, speed_chunk)`` marker array); every finished
+# chunk is written into its own zarr region and only then marked done, so a crash loses no
+# finished chunk and a rerun computes only the chunks not marked done. The store records the
+# base model's content hash and the sweep definition, and refuses to mix in another sweep.
+
+_STORE_TAG = "gearframe-sweep/1"
+
+
+def _open_zarr(path: str | os.PathLike) -> xr.Dataset:
+    return xr.open_zarr(path, consolidated=False)
+
+
+def consolidate(path: str | os.PathLike) -> None:
+    """Consolidate the store's metadata so that a plain ``xr.open_zarr`` opens it quickly and quietly."""
+    import zarr
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            zarr.consolidate_metadata(str(path))
+        except Exception:  # an optional speed-up: the store is complete without it
+            pass
+
+
+def store_status(path: str | os.PathLike) -> xr.DataArray:
+    """The ``chunk_done(*params, speed_chunk)`` marker array of a sweep store (True = durable)."""
+    return _open_zarr(path)[_MARKER].load()
+
+
+def stored_sweep(path: Path, model_hash: str, model_name: str | None) -> dict[str, Any] | None:
+    """The sweep definition recorded in the store at ``path``; None when there is no (finished) store.
+
+    InputError if ``path`` is not a gearframe sweep store or holds results of another model.
+    """
+    import zarr
+
+    if not path.exists():
+        return None
+    try:
+        attrs = dict(zarr.open_group(str(path), mode="r").attrs)
+    except Exception:
+        raise InputError("exists and is not a zarr store", str(path)) from None
+    if attrs.get("gearframe_store") != _STORE_TAG and "sweep_definition" in attrs:
+        return None  # an initialisation that did not finish: start afresh
+    if attrs.get("gearframe_store") != _STORE_TAG:
+        raise InputError("exists and is not a gearframe sweep store", str(path))
+    if attrs.get("model_hash") != model_hash:
+        raise InputError(
+            f"store holds results of model {attrs.get('model_name')!r} (hash {attrs.get('model_hash')}); "
+            f"this sweep is of model {model_name!r} (hash {model_hash}); use another store path", str(path))
+    return json.loads(attrs.get("sweep_definition", "{}"))
+
+
+def check_same_sweep(path: Path, stored: dict[str, Any], mine: dict[str, Any]) -> None:
+    """InputError unless the stored sweep definition is ``mine``."""
+    diff = [k for k in mine if stored.get(k) != mine[k]]
+    if diff:
+        raise InputError(f"store holds another sweep of this model (differs in {', '.join(diff)}); "
+                         "use another store path", str(path))
+
+
+def init_sweep_store(path: Path, lazy: xr.Dataset, param_dims: list[str], n_chunks: int,
+                     speed_chunk: int) -> None:
+    """Metadata, coordinates and the all-False ``chunk_done`` markers; data arrays stay unwritten."""
+    import zarr
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    shape = tuple(lazy.sizes[d] for d in param_dims)
+    attrs = {**lazy.attrs, "gearframe_store": _STORE_TAG}
+    encoding = {v: {"chunks": lazy[v].data.chunksize} for v in lazy.data_vars}
+    lazy[_MARKER] = ((*param_dims, "speed_chunk"), np.zeros((*shape, n_chunks), bool),
+                     {"long_name": "chunk written and durable", "speed_chunk_size": speed_chunk})
+    encoding[_MARKER] = {"chunks": (1,) * (len(param_dims) + 1)}
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*(Zarr V3|zarr v3|specification).*")
+        lazy.to_zarr(str(path), mode="w", compute=False, consolidated=False, encoding=encoding)
+    g = zarr.open_group(str(path), mode="r+")
+    g.attrs.update(attrs)  # written last: a store without the tag was never initialised completely
+    if not bool(np.all(~g[_MARKER][...])):  # pragma: no cover - defensive
+        raise RuntimeError("fresh store has done markers")
+
+
+def write_sweep_chunk(path: str, param_dims: list[str], idx: tuple[int, ...], c: int, sl: slice,
+                      dims: dict[str, tuple[str, ...]], out: dict[str, np.ndarray]) -> None:
+    """Write one computed chunk into its zarr region, then mark it done (the order makes it durable).
+
+    ``dims``: the run dims of each variable; ``out``: its values for this chunk (speeds ``sl``).
+    """
+    lead = (None,) * len(param_dims)
+    region = {d: slice(i, i + 1) for d, i in zip(param_dims, idx)}
+    with_speed = {n: ((*param_dims, *d), out[n][lead]) for n, d in dims.items() if "speed" in d}
+    xr.Dataset(with_speed).to_zarr(path, region={**region, "speed": sl}, consolidated=False)
+    if c == 0:  # the speed-independent variables, once per parameter point
+        other = {n: ((*param_dims, *d), out[n][lead]) for n, d in dims.items() if "speed" not in d}
+        if other:
+            full = {d: slice(None) for dd, _ in other.values() for d in dd if d not in region}
+            xr.Dataset(other).to_zarr(path, region={**region, **full}, consolidated=False)
+    mark = np.ones((1,) * (len(param_dims) + 1), bool)
+    xr.Dataset({_MARKER: ((*param_dims, "speed_chunk"), mark)}).to_zarr(
+        path, region={**region, "speed_chunk": slice(c, c + 1)}, consolidated=False)
+
+
+def open_sweep_store(path: str | os.PathLike) -> xr.Dataset:
+    """The lazy dataset of a complete sweep store (markers and store tag dropped)."""
+    ds = _open_zarr(path).drop_vars(_MARKER)
+    ds.attrs.pop("gearframe_store", None)
+    return ds

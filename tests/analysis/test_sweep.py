@@ -11,6 +11,7 @@ import xarray as xr
 
 import gearframe as gf
 from gearframe.analysis import sweep as sweep_mod
+from gearframe.analysis import sweep_plan
 from gearframe.results.store import load_results, save
 
 SPEEDS = np.array([150.0, 420.0, 700.0, 980.0, 1260.0, 1540.0])
@@ -124,7 +125,7 @@ def test_reduced_system_reused_across_chunks(base, monkeypatch, opts):
 
 def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, reference):
     store = tmp_path / "s.zarr"
-    real = sweep_mod._compute_chunk
+    real = sweep_plan.compute_chunk
     calls: list[tuple[float, ...]] = []
 
     class Boom(RuntimeError):
@@ -136,7 +137,7 @@ def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, 
         calls.append(tuple(args[4]))
         return real(*args, **kw)
 
-    monkeypatch.setattr(sweep_mod, "_compute_chunk", crashing)
+    monkeypatch.setattr(sweep_plan, "compute_chunk", crashing)
     with pytest.raises(Boom):
         gf.sweep(base, SPEEDS, store=store, speed_chunk=2, scheduler="sync")
     done = sweep_mod.store_status(store).values
@@ -152,7 +153,7 @@ def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, 
         calls.append(tuple(args[4]))
         return real(*args, **kw)
 
-    monkeypatch.setattr(sweep_mod, "_compute_chunk", counting)
+    monkeypatch.setattr(sweep_plan, "compute_chunk", counting)
     ds = gf.sweep(base, SPEEDS, store=store, scheduler="threads")  # speed_chunk taken from the store
     assert len(calls) == 1  # only the missing chunk
     assert calls[0] == tuple(SPEEDS[2 * np.flatnonzero(~done)[0]:][:2])

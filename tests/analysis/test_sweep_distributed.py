@@ -40,7 +40,7 @@ def test_two_workers_match_threads_and_fill_the_store(client, tmp_path):
         else:
             np.testing.assert_array_equal(a, b, err_msg=v)
     # both workers took part
-    log = client.run(lambda: len(__import__("gearframe.analysis.sweep", fromlist=["_models"])._models))
+    log = client.run(lambda: len(__import__("gearframe.analysis.sweep_plan", fromlist=["_models"])._models))
     assert sum(1 for n in log.values() if n > 0) == 2
     # the lazy dataset computes on the client too
     lazy = gf.sweep("single_stage_spur", SPEEDS[:4], over=OVER, speed_chunk=2, scheduler=client, compute=True)
