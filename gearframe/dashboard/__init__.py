@@ -1,6 +1,7 @@
 """The Panel explorer of gearframe (``gearframe dashboard``, ``panel serve dashboards/explorer.py``).
 
-``Explorer`` holds the state in ``param`` and is importable without a browser;
+``ExplorerState`` (``state.py``) holds the state in ``param`` and ``Explorer`` (``app.py``)
+adds the widgets and views; both are importable without a browser;
 ``plots`` has the HoloViews plots as plain functions of datasets; ``export``
 writes the downloads (netCDF with complex parts split, standalone HTML).
 """
@@ -8,5 +9,6 @@ writes the downloads (netCDF with complex parts split, standalone HTML).
 from __future__ import annotations
 
 from .app import SYSTEM_FONT, Explorer, LocalFast, page
+from .state import ExplorerState
 
-__all__ = ["Explorer", "page", "LocalFast", "SYSTEM_FONT"]
+__all__ = ["Explorer", "ExplorerState", "page", "LocalFast", "SYSTEM_FONT"]

@@ -21,6 +21,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..results import postprocess as pp
+
 __all__ = [
     "PALETTE", "model_tables", "layout_sketch", "quasi_static", "modal_table", "mode_shape", "sf_te",
     "dynamic_factor", "dte_trace", "spectrum", "waterfall", "order_labels", "nearest_speed", "pitch_radius",
@@ -73,15 +75,14 @@ def dynamic_factor(ds: xr.Dataset, reference: xr.Dataset | None = None,
 
 
 def nearest_speed(ds: xr.Dataset, x: float) -> float:
-    """The computed speed closest to ``x``."""
-    sp = ds.speed.values
-    return float(sp[int(np.argmin(np.abs(sp - float(x))))])
+    """The computed speed closest to ``x`` [rad/s] (:func:`gearframe.results.postprocess.select_speed`)."""
+    return float(pp.select_speed(ds, x).speed)
 
 
 def dte_trace(ds: xr.Dataset, speed: float) -> hv.Overlay:
     """DTE over one base period at the computed speed nearest ``speed`` (one curve per mesh)."""
-    s = nearest_speed(ds, speed)
-    one = ds.sel(speed=s)
+    one = pp.select_speed(ds, speed)
+    s = float(one.speed)
     deg = np.degrees(ds.angle.values)
     els = [hv.Curve((deg, one.dte.sel(mesh=m).values * UM), "angle", "dte", label=str(m)).opts(color=_color(i))
            for i, m in enumerate(ds.mesh.values)]
@@ -142,8 +143,8 @@ def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | N
              n_labels: int = 5) -> hv.Overlay:
     """|DTE spectrum| against order at the computed speed nearest ``speed``; the largest lines are
     labelled as mesh harmonics, shaft orders or side-bands."""
-    s = nearest_speed(ds, speed)
-    one = ds.sel(speed=s)
+    one = pp.select_speed(ds, speed)
+    s = float(one.speed)
     orders = ds.order.values
     mesh_orders = {str(m): float(o) for m, o in zip(ds.mesh.values, ds.mesh_order.values)}
     shafts = _shaft_orders(ds, shaft_orders)
@@ -151,7 +152,7 @@ def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | N
     els: list[Any] = []
     rows = []
     for i, mesh in enumerate(ds.mesh.values):
-        amp = np.abs(one.dte_spectrum.sel(mesh=mesh).values) * UM
+        amp = pp.order_spectrum(one, mesh=mesh, include_mean=True).values * UM
         amp = np.where(orders == 0, 0.0, amp)  # the mean is not a fluctuation
         els.append(hv.Spikes((orders, amp), "order", "amplitude", label=str(mesh)).opts(
             color=_color(i), line_width=3, tools=["hover"]))
@@ -170,8 +171,8 @@ def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | N
 def waterfall(ds: xr.Dataset, mesh: str | None = None) -> hv.QuadMesh:
     """|DTE spectrum| over speed and order for one mesh (colour = µm)."""
     mesh = str(ds.mesh.values[0]) if mesh is None else mesh
-    amp = np.abs(ds.dte_spectrum.sel(mesh=mesh).values) * UM  # (speed, order)
-    amp[:, ds.order.values == 0] = 0.0
+    amp = pp.waterfall(ds, mesh, include_mean=True).transpose("speed", "order").values * UM
+    amp[:, ds.order.values == 0] = 0.0  # the mean is not a fluctuation
     sp, orders = ds.speed.values.astype(float), ds.order.values.astype(float)
     if sp.size == 1:
         sp = np.array([sp[0] * 0.95, sp[0] * 1.05])

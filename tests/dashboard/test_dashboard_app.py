@@ -156,3 +156,44 @@ def test_linearisation_choice_reaches_the_run():
     ds = a.run(blocking=True)
     assert ds.attrs["linearisation"] == "cells"
     assert np.all(np.isfinite(ds.sf_te.values)) and np.all(ds.sf_te.values > 0)
+
+
+def test_run_equals_gf_run_and_plots_show_its_numbers(ran):
+    """The chunked background run is gf.run with the page's options; the plots carry its values."""
+    import gearframe as gf
+    from gearframe.dashboard.runner import chunk_bounds
+    from gearframe.results import postprocess as pp
+
+    assert chunk_bounds(8, 3) == [0, 1, 4, 7, 8] and chunk_bounds(1) == [0, 1]
+    ds = ran.result
+    ref = gf.run(ran.run_model(), ds.speed.values, solver=ran.solver, modes=ran.modes,
+                 damping=float(ds.attrs["damping"]), linearisation=ran.linearisation)
+    np.testing.assert_allclose(ds.sf_te.values, ref.sf_te.values, rtol=1e-9)
+    sf = curves(ran.sf_te_plot())[0]
+    np.testing.assert_allclose(sf.dimension_values(1), ds.sf_te.isel(mesh=0).values * 1e6, rtol=1e-12)
+    s = float(ds.speed[3])
+    spikes = [el for el in ran.spectrum_plot(speed=s + 1.0) if type(el) is hv.Spikes][0]
+    amp = pp.order_spectrum(ds, s, mesh=0, include_mean=True).values * 1e6
+    amp[0] = 0.0
+    np.testing.assert_allclose(spikes.dimension_values(1), amp, rtol=1e-12)
+    wf = ran.waterfall_plot()
+    grid = wf.dimension_values(2, flat=False)
+    np.testing.assert_allclose(np.sort(grid.ravel()), np.sort(
+        np.where(ds.order.values > 0, np.abs(ds.dte_spectrum.isel(mesh=0).values), 0.0).ravel() * 1e6),
+        rtol=1e-12)
+
+
+def test_state_without_widgets():
+    """ExplorerState loads, edits and validates with no widget at all."""
+    from gearframe.dashboard import ExplorerState
+    from gearframe.dashboard.state import deviation_templates
+
+    st = ExplorerState(system="single_stage_spur", speed_count=3, modes=6)
+    assert st.error == "" and not hasattr(st, "run_button")
+    assert {"tip_relief", "lead_crowning", "eccentricity", "misalignment"} <= set(deviation_templates())
+    assert st.add_deviation("stage1", "tip_relief", depth="25 um")
+    field = [f for f in st.deviation_fields() if f[0].endswith(".depth")][-1]
+    assert field[2:] == (25.0, "µm") or field[2:] == (25.0, "um")
+    model = st.model
+    assert not st.load_bytes(b'schema = "gearframe/1"\nname = 3\n', "bad.toml")
+    assert st.error.startswith("bad.toml") and st.model is model  # the model is kept
