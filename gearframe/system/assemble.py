@@ -6,7 +6,7 @@ the dofs, assembles the constant mass and shaft–bearing–coupling stiffness
 [M], [Kc], [Cc] and, per mesh, the gear-pair element (frame, geometry, the 12
 dof indices). The mesh terms k_ms V_ms V_msᵀ (eq. 16–17) need the average
 structure vector of the quasi-static analysis, so they are added by
-:func:`gearframe.system.mesh_terms`; ``System`` caches them.
+:func:`gearframe.system.mean.mean_system`; ``System`` caches them.
 """
 
 from __future__ import annotations
