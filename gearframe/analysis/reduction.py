@@ -96,8 +96,10 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
     system = assemble(model)
     key = ("reduced", modes, reduced, None if damping is None else tuple(np.atleast_1d(damping)),
            selection, contact, linearisation)
-    if key in system._cache:
-        return system._cache[key]
+    return system.memo(key, lambda: _reduce(system, modes, reduced, damping, selection, contact, linearisation))
+
+
+def _reduce(system: System, modes, reduced, damping, selection, contact, linearisation) -> ReducedSystem:
     spec = system.model.spec
     if not system.meshes:
         raise InputError("the model has no mesh: nothing to excite", f"{system.model.source}: meshes")
@@ -151,10 +153,8 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
         force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=dte_vectors,
         contact=contact_model,
     )
-    b = ReducedSystem(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi, ms,
-                       linearisation)
-    system._cache[key] = b
-    return b
+    return ReducedSystem(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi, ms,
+                         linearisation)
 
 
 def _cell_linearisation(system: System, ms, Phi: np.ndarray, VPhi: np.ndarray, mesh_freq: np.ndarray):

@@ -71,6 +71,33 @@ class System:
     gear_inertia: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # mass, polar, diametral
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
+    def memo(self, key: Any, build: Any) -> Any:
+        """``build()`` computed once per ``key`` for this system: the one cache of the
+        speed-independent analyses (excitations, mean system, modes, reduced systems)."""
+        try:
+            return self._cache[key]
+        except KeyError:
+            value = self._cache[key] = build()
+            return value
+
+    def excitations(self, samples: int | None = None):
+        """The quasi-static excitations over the base period (:func:`~.excitation.compute_excitations`)."""
+        from .excitation import compute_excitations
+
+        return compute_excitations(self, samples)
+
+    def mean(self, samples: int | None = None):
+        """The time-averaged system (:func:`~.mean.mean_system`)."""
+        from .mean import mean_system
+
+        return mean_system(self, samples)
+
+    def modes(self):
+        """All modes of the time-averaged system (:func:`~.modal.modes`)."""
+        from .modal import modes
+
+        return modes(self)
+
     @property
     def n_dof(self) -> int:
         """Number of dofs (the name ParametricProblem uses too)."""

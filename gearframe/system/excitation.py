@@ -110,10 +110,11 @@ def _expand(vec12: np.ndarray, dofs: np.ndarray, n: int) -> np.ndarray:
 
 
 def compute_excitations(system, samples: int | None = None) -> Excitations:
-    """Run the quasi-static contact analysis of every mesh (cached on the system)."""
-    key = ("excitations", samples)
-    if key in system._cache:
-        return system._cache[key]
+    """Run the quasi-static contact analysis of every mesh (once per system and ``samples``)."""
+    return system.memo(("excitations", samples), lambda: _compute_excitations(system, samples))
+
+
+def _compute_excitations(system, samples: int | None) -> Excitations:
     T = base_period(system)
     N = samples or sample_count(system, T)
     angle = 2 * math.pi * float(T) * np.arange(N) / N
@@ -157,6 +158,4 @@ def compute_excitations(system, samples: int | None = None) -> Excitations:
             pinion_angle=th, cell_vectors=V, cell_stiffness=k, cell_gap=gap, in_contact=H,
         ))
     periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
-    exc = Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)
-    system._cache[key] = exc
-    return exc
+    return Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)

@@ -26,9 +26,11 @@ class MeanSystem:
 
 
 def mean_system(system, samples: int | None = None) -> MeanSystem:
-    key = ("mean", samples)
-    if key in system._cache:
-        return system._cache[key]
+    """The time-averaged system over the excitations of ``samples`` samples, once per system."""
+    return system.memo(("mean", samples), lambda: _mean_system(system, samples))
+
+
+def _mean_system(system, samples: int | None) -> MeanSystem:
     exc = compute_excitations(system, samples)
     n = system.n
     S = len(system.meshes)
@@ -40,6 +42,4 @@ def mean_system(system, samples: int | None = None) -> MeanSystem:
     G = np.einsum("si,sj->sij", V, V)
     K = system.structural_stiffness + np.einsum("s,sij->ij", km, G)
     X0 = static_solution(system, K)
-    ms = MeanSystem(K, G, V, km, X0, exc)
-    system._cache[key] = ms
-    return ms
+    return MeanSystem(K, G, V, km, X0, exc)

@@ -24,9 +24,11 @@ class Modes:
 
 
 def modes(system) -> Modes:
-    """All modes of the time-averaged system (dense; n is at most a few hundred)."""
-    if "modes" in system._cache:
-        return system._cache["modes"]
+    """All modes of the time-averaged system (dense; n is at most a few hundred), once per system."""
+    return system.memo("modes", lambda: _modes(system))
+
+
+def _modes(system) -> Modes:
     ms = mean_system(system)
     K = ms.stiffness
     M = system.mass
@@ -50,9 +52,7 @@ def modes(system) -> Modes:
     with np.errstate(invalid="ignore", divide="ignore"):
         rho = (ms.mean_stiffness[:, None] * proj**2 / np.where(strain > 0, strain, np.inf)).T
     rho[rigid] = 0.0
-    md = Modes(freq, phi, np.clip(rho, 0.0, 1.0), rigid)
-    system._cache["modes"] = md
-    return md
+    return Modes(freq, phi, np.clip(rho, 0.0, 1.0), rigid)
 
 
 def rigid_rotation(system) -> np.ndarray:
