@@ -158,3 +158,17 @@ def test_import_leaves_pint_application_registry_alone():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
+
+
+def test_public_exports():
+    """gf.quantify / gf.dequantify use the one registry; gf.SolverWarning is what gf.run warns with."""
+    import numpy as np
+    import xarray as xr
+
+    import gearframe as gf
+
+    ds = xr.Dataset({"x": ("i", np.array([1.0, 2.0]), {"units": "mm"})})
+    q = gf.quantify(ds)
+    assert q.x.data.units == gf.ureg.mm and float(q.x.data[1].to("m").magnitude) == 0.002
+    assert gf.dequantify(q).x.attrs["units"] in ("mm", "millimeter")
+    assert issubclass(gf.SolverWarning, RuntimeWarning) and "SolverWarning" in gf.__all__

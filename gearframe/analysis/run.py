@@ -9,11 +9,12 @@ import xarray as xr
 
 from ..errors import InputError
 from ..model import load
+from ..results.descriptions import describe
 from ..units import to_si_array, unit_attrs
-from .problem import builder
+from .options import BUILD_OPTIONS, split_options
 
-#: options that are not solver options
-_BUILD_OPTS = ("modes", "reduced", "damping", "selection", "linearisation")
+#: old name of :data:`~gearframe.analysis.options.BUILD_OPTIONS`
+_BUILD_OPTS = BUILD_OPTIONS
 
 
 def speeds_array(speed: Any, model=None) -> np.ndarray:
@@ -41,27 +42,19 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments); all other options go
     to the solver.
     """
-    from .. import solvers as _solvers
-
     model = load(model)
-    spec = model.spec
     speeds = speeds_array(speed, model)
-    name = solver or spec.solver.name
-    solver_opts = {**spec.solver.options(), **{k: v for k, v in opts.items() if k not in _BUILD_OPTS}}
-    build = {k: opts[k] for k in _BUILD_OPTS if k in opts and opts[k] is not None}
-    slv = _solvers.get(name)
-    contact = name == "newmark" and solver_opts.get("contact", True)
-    b = builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
-                damping=build.get("damping"), selection=build.get("selection", "strain_energy"),
-                contact=bool(contact), linearisation=build.get("linearisation", "averaged"))
+    ro = split_options(model, solver, opts)
+    slv = ro.solver_instance()
+    b = ro.reduced_system(model)
     problems = [b.at_speed(float(s)) for s in speeds]
-    sols = _solve_all(slv, problems, solver_opts, progress)
-    ds = results_dataset(b, speeds, sols, name, solver_opts)
-    _warn_flags(ds)
+    sols = _solve_all(slv, problems, ro.solver_options, progress)
+    ds = results_dataset(b, speeds, sols, ro.solver, ro.solver_options)
+    _warn_flags(ds, slv)
     return ds
 
 
-def _warn_flags(ds: xr.Dataset) -> None:
+def _warn_flags(ds: xr.Dataset, slv) -> None:
     """Say so, once per run, where results need care (they are flagged in the dataset too)."""
     import warnings
 
@@ -74,30 +67,49 @@ def _warn_flags(ds: xr.Dataset) -> None:
 
     bad = ~ds.converged.values
     if bad.any():
+        hint = f"; {slv.convergence_hint}" if slv.convergence_hint else ""
         warnings.warn(f"{ds.attrs['solver']} did not converge at {speeds(bad)} rad/s (see 'converged', "
-                      "'iterations'; try acceleration='anderson' for ism)", SolverWarning, stacklevel=3)
+                      f"'iterations'{hint})", SolverWarning, stacklevel=3)
     unstable = ~ds.stable.values & ds.stability_known.values
     if unstable.any():
         warnings.warn(f"periodic solution unstable (Floquet) at {speeds(unstable)} rad/s: a parametric "
                       "instability; the response there grows until contact is lost", SolverWarning, stacklevel=3)
-    if ds.attrs["solver"] != "newmark" and ds.total_contact_loss.values.any():
+    if not slv.uses_contact_model and ds.total_contact_loss.values.any():
+        from ..plugins import available
+
+        with_contact = [n for n, info in available("solvers").items() if info.cls.uses_contact_model]
+        check = f"; check with solver={with_contact[0]!r}" if with_contact else ""
         warnings.warn(f"tooth separation predicted at {speeds(ds.total_contact_loss.values.any(axis=1))} rad/s: "
-                      "the linearised excitations (eq. 18-20) do not hold there; check with solver='newmark'",
+                      f"the linearised excitations (eq. 18-20) do not hold there{check}",
                       SolverWarning, stacklevel=3)
 
 
 def _solve_all(slv, problems, options, progress):
-    if hasattr(slv, "solve_batch") and len(problems) > 1:
-        try:
-            return slv.solve_batch(problems, **options)
-        except TypeError:
-            pass
-    it = problems
-    if progress:
+    """All speeds through ``solve_batch``; with ``progress``, a solver without its own
+    (vectorised) batch is looped here under a tqdm bar, speed by speed."""
+    from ..plugins.base import Solver
+
+    if not progress or len(problems) < 2 or type(slv).solve_batch is not Solver.solve_batch:
+        sols = slv.solve_batch(problems, **options)
+    else:
         from tqdm.auto import tqdm
 
-        it = tqdm(problems, desc=f"{slv.name}", unit="speed")
-    return [slv.solve(p, **options) for p in it]
+        sols = [slv.solve(p, **options) for p in tqdm(problems, desc=f"{slv.name}", unit="speed")]
+    _check_solutions(slv, problems, sols)
+    return sols
+
+
+def _check_solutions(slv, problems, sols) -> None:
+    """A solution per problem, each (n, N) like its problem's force: else the solver is at fault."""
+    from ..errors import SolverError
+
+    if len(sols) != len(problems):
+        raise SolverError(f"solver {slv.name!r} returned {len(sols)} solutions for {len(problems)} problems")
+    for i, (p, s) in enumerate(zip(problems, sols)):
+        shape = np.shape(getattr(s, "response", None))
+        if shape != p.force.shape:
+            raise SolverError(f"solver {slv.name!r}: solution {i} has a response of shape {shape}, "
+                              f"expected {p.force.shape} (dofs × samples of the problem)")
 
 
 def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options: dict) -> xr.Dataset:
@@ -112,7 +124,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     dte = b.dte_offset[None, :, None] + np.einsum("sm,pmn->psn", b.dte_vectors, delta)
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
-    orders_all = np.arange(spec_full.shape[-1]) / b.period_revs
+    orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions
     max_order = 10 * max(me.order for me in system.meshes)  # n_f = 10 (§4.3)
     keep = orders_all <= max_order + 1e-9
     orders = orders_all[keep]
@@ -179,7 +191,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "solver_options": repr(dict(sorted(options.items()))),
             "modes": int(b.basis.shape[1]),
             "linearisation": b.linearisation,
-            "base_period_revolutions": float(b.period_revs),
+            "base_period_revolutions": float(b.base_period_revolutions),
         },
     )
-    return ds
+    return describe(ds)

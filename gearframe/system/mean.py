@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .excitation import Excitations, compute_excitations
 from .static import static_solution
 
 
@@ -16,7 +17,7 @@ class MeanSystem:
     mesh_vectors: np.ndarray  # (S, n) V̂_ms
     mean_stiffness: np.ndarray  # (S,) k_ms
     static: np.ndarray  # X̄o (n,)
-    excitations: object
+    excitations: Excitations
 
     @property
     def static_mesh_force(self) -> np.ndarray:
@@ -25,11 +26,11 @@ class MeanSystem:
 
 
 def mean_system(system, samples: int | None = None) -> MeanSystem:
-    key = ("mean", samples)
-    if key in system._cache:
-        return system._cache[key]
-    from ..analysis.excitation import compute_excitations
+    """The time-averaged system over the excitations of ``samples`` samples, once per system."""
+    return system.memo(("mean", samples), lambda: _mean_system(system, samples))
 
+
+def _mean_system(system, samples: int | None) -> MeanSystem:
     exc = compute_excitations(system, samples)
     n = system.n
     S = len(system.meshes)
@@ -41,6 +42,4 @@ def mean_system(system, samples: int | None = None) -> MeanSystem:
     G = np.einsum("si,sj->sij", V, V)
     K = system.structural_stiffness + np.einsum("s,sij->ij", km, G)
     X0 = static_solution(system, K)
-    ms = MeanSystem(K, G, V, km, X0, exc)
-    system._cache[key] = ms
-    return ms
+    return MeanSystem(K, G, V, km, X0, exc)
