@@ -16,7 +16,7 @@ from typing import Any
 from .errors import InputError
 
 FILE_HELP = "a model file (TOML or JSON) or the name of a catalog system, e.g. single_stage_spur"
-SOLVER_HELP = "solver plugin (default: the model's [solver] name, else 'ism'); see `gearframe plugins`"
+SOLVER_HELP = "solver plugin (default: the model's [solver] name); see `gearframe plugins`"
 MODES_HELP = "number of retained pseudo-modes (default: the model's [solver] modes)"
 
 

@@ -81,7 +81,7 @@ def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "resul
 
         raise InputError(f"the sweep store must be a .zarr path, got {str(out)!r}", "--out")
     folder = Path(plots) if plots is not None else out.parent
-    request = _request_key(model, speeds, solver, modes, energy_threshold)
+    request = _request_key(model, speeds, solver, modes, strain_energy_threshold)
     done = _finished_report(out, request, folder)
     if done is not None:  # a rerun on a complete store: nothing to compute, nothing to redraw
         if print_summary:
@@ -112,12 +112,13 @@ def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "resul
 _SUMMARY_ATTR = "gearframe_report"
 
 
-def _request_key(model: Any, speeds: Any, solver: str | None, modes: int | None, energy_threshold: float) -> str:
+def _request_key(model: Any, speeds: Any, solver: str | None, modes: int | None,
+                 strain_energy_threshold: float) -> str:
     """A fingerprint of what ``sweep_report`` was asked for (model content, speeds, options)."""
     from ..units import to_si_array
 
     sp = None if speeds is None else [float(f"{v:.12g}") for v in to_si_array(speeds, "rad/s", "speed")]
-    text = json.dumps([model.content_hash, sp, solver, modes, float(energy_threshold)])
+    text = json.dumps([model.content_hash, sp, solver, modes, float(strain_energy_threshold)])
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

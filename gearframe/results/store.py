@@ -28,6 +28,7 @@ __all__ = ["save", "load_results", "store_status"]
 NETCDF_ENGINE = "h5netcdf"
 
 _TAG = "gearframe_complex"
+_UNSTABLE_DTYPE = ".*(Zarr V3|zarr v3|specification).*"  # zarr 3 on the fixed-width strings of mesh names
 _MARKER = "chunk_done"
 
 
@@ -126,7 +127,7 @@ def save(ds: xr.Dataset, path: str | os.PathLike) -> Path:
         out[name].encoding = {}
     out = _uniform_chunks(out)
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*(Zarr V3|zarr v3|specification).*")
+        warnings.filterwarnings("ignore", message=_UNSTABLE_DTYPE)
         out.to_zarr(path, mode="w", consolidated=False)
     return path
 
@@ -144,7 +145,7 @@ def load_results(path: str | os.PathLike, *, lazy: bool = True) -> xr.Dataset:
     if kind == "nc":
         ds = xr.load_dataset(path, engine=NETCDF_ENGINE)
         return _join_complex(ds)
-    ds = xr.open_zarr(path, consolidated=False)
+    ds = _open_zarr(path)
     if _MARKER in ds:
         ds = ds.drop_vars(_MARKER)
     ds.attrs.pop("gearframe_store", None)
@@ -163,7 +164,9 @@ _STORE_TAG = "gearframe-sweep/1"
 
 
 def _open_zarr(path: str | os.PathLike) -> xr.Dataset:
-    return xr.open_zarr(path, consolidated=False)
+    with warnings.catch_warnings():  # reading mesh names back is no news to a user
+        warnings.filterwarnings("ignore", message=_UNSTABLE_DTYPE)
+        return xr.open_zarr(path, consolidated=False)
 
 
 def consolidate(path: str | os.PathLike) -> None:
@@ -228,7 +231,7 @@ def init_sweep_store(path: Path, lazy: xr.Dataset, param_dims: list[str], n_chun
                      {"long_name": "chunk written and durable", "speed_chunk_size": speed_chunk})
     encoding[_MARKER] = {"chunks": (1,) * (len(param_dims) + 1)}
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*(Zarr V3|zarr v3|specification).*")
+        warnings.filterwarnings("ignore", message=_UNSTABLE_DTYPE)
         lazy.to_zarr(str(path), mode="w", compute=False, consolidated=False, encoding=encoding)
     g = zarr.open_group(str(path), mode="r+")
     g.attrs.update(attrs)  # written last: a store without the tag was never initialised completely
