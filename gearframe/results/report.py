@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from . import postprocess as pp
-from .store import _MARKER
+from .store import _MARKER, _UNSTABLE_DTYPE
 
 __all__ = ["sweep_report", "critical_speed_summary"]
 
@@ -150,6 +151,8 @@ def _remember_report(out: Path, request: str, summary: str, plots: tuple[Any, An
 
     record = {"request": request, "summary": summary, "plots": [str(p) for p in plots]}
     try:
-        zarr.open_group(str(out), mode="r+").attrs[_SUMMARY_ATTR] = json.dumps(record)
+        with warnings.catch_warnings():  # zarr re-serialises the consolidated metadata (mesh names)
+            warnings.filterwarnings("ignore", message=_UNSTABLE_DTYPE)
+            zarr.open_group(str(out), mode="r+").attrs[_SUMMARY_ATTR] = json.dumps(record)
     except Exception:  # pragma: no cover - an optional speed-up of reruns
         pass
