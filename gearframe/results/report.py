@@ -65,7 +65,6 @@ def sweep_report(model: Any, speeds: Any = None, out: str | os.PathLike = "resul
     (lazy, store-backed) sweep dataset.
     """
     if energy_threshold is not None:
-
         warnings.warn("sweep_report(energy_threshold=) is now strain_energy_threshold=", DeprecationWarning,
                       stacklevel=2)
         strain_energy_threshold = energy_threshold
