@@ -249,12 +249,18 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     bot = np.broadcast_to(np.eye(n, 2 * n, k=n), (P, n, 2 * n)).copy()
     scale = -(dt / wc)[:, None, None]  # (P, 1, 1)
     if g is not None:  # rank-one mesh matrices: O(P S n²) per step
-        gm = g / m[None, :]  # rows scaled by M⁻¹
+        gmT = np.ascontiguousarray((g / m[None, :]).T)  # (n, S): columns scaled by M⁻¹
         coef = scale * dk_mid[None, :, :]  # (P, S, N)
-        for j in range(N):
-            top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
-            proj = np.einsum("sn,pnk->psk", g, top)  # g_sᵀ · top
-            bot += np.einsum("ps,sn,psk->pnk", coef[:, :, j], gm, proj)
+        new, tmp = np.empty_like(top), np.empty_like(top)
+        for j in range(N):  # in place, with matmul (2-3× faster than the einsum form, same sums)
+            np.multiply(q11, top, out=new)
+            new += np.multiply(q12, bot, out=tmp)
+            bot *= q22
+            bot += np.multiply(q21, top, out=tmp)
+            top, new = new, top
+            proj = g @ top  # (P, S, 2n): g_sᵀ · top
+            proj *= coef[:, :, j, None]
+            bot += gmT @ proj
     else:  # general symmetric G_s: one dense n×n product per step and speed
         GM = p0.mesh_matrices / m[None, :, None]
         for j in range(N):
