@@ -139,3 +139,20 @@ def test_helpers_and_periods():
     )
     lead = cls(**cls.validate_parameters({"amplitude": 1e-6, "lead_wavelength": 0.01}))
     assert lead.periods(pair) == () and lead.waves(pair, "pinion") == 0
+
+
+def test_contract_hooks():
+    """The gearframe plugin contract: (pair, cells) order, declared flank-geometry need, a valid example,
+    no inertial load of its own (a profile wave acts through e*, i.e. the kinematic inertia)."""
+    import inspect
+
+    import gearframe as gf
+
+    from gearframe_waviness import FlankWaviness
+
+    assert list(inspect.signature(FlankWaviness.normal_deviation).parameters)[1:] == ["pair", "cells"]
+    assert FlankWaviness.needs_flank_geometry
+    dev = FlankWaviness.from_config(FlankWaviness.example)
+    assert dev.params["amplitude"] == pytest.approx(1e-6) and dev.params["profile_wavelength"] == pytest.approx(8e-3)
+    assert dev.inertial_force(None, None) is None
+    assert "flank_waviness" in gf.plugins.available("deviations")
