@@ -153,6 +153,7 @@ def test_contract_hooks():
     assert list(inspect.signature(FlankWaviness.normal_deviation).parameters)[1:] == ["pair", "cells"]
     assert FlankWaviness.needs_flank_geometry
     dev = FlankWaviness.from_config(FlankWaviness.example)
-    assert dev.params["amplitude"] == pytest.approx(1e-6) and dev.params["profile_wavelength"] == pytest.approx(8e-3)
+    assert dev.params["amplitude"] == pytest.approx(1e-6)
+    assert dev.params["profile_wavelength"] == pytest.approx(8e-3)
     assert dev.inertial_force(None, None) is None
     assert "flank_waviness" in gf.plugins.available("deviations")

@@ -84,8 +84,12 @@ class FlankWaviness(DeviationModel):
     #: the wave is laid out on the teeth (numbers of teeth, pitch point): flank geometry needed
     needs_flank_geometry: ClassVar[bool] = True
     #: what the gearframe dashboard's "add deviation" control starts from
-    example: ClassVar[dict[str, Any]] = {"member": "pinion", "amplitude": "1 um", "profile_wavelength": "8 mm",
-                                         "lead_wavelength": "48 mm"}
+    example: ClassVar[dict[str, Any]] = {
+        "member": "pinion",
+        "amplitude": "1 um",
+        "profile_wavelength": "8 mm",
+        "lead_wavelength": "48 mm",
+    }
     parameters: ClassVar[dict[str, Param]] = {
         "member": Param(
             kind="str",
