@@ -252,7 +252,7 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
         gmT = np.ascontiguousarray((g / m[None, :]).T)  # (n, S): columns scaled by M⁻¹
         coef = scale * dk_mid[None, :, :]  # (P, S, N)
         new, tmp = np.empty_like(top), np.empty_like(top)
-        for j in range(N):  # in place, with matmul (2-3× faster than the einsum form, same sums)
+        for j in range(N):  # in place, with matmul: the einsum form's sums, 1.4× faster (docs/benchmarks.md)
             np.multiply(q11, top, out=new)
             new += np.multiply(q12, bot, out=tmp)
             bot *= q22

@@ -26,9 +26,8 @@ from gearframe.plugins import DeviationModel, Param, Solver
 
 PACKAGE = Path(gf.__file__).resolve().parent
 
-#: the model-file contract's documented defaults (solver ism, stiffness iso6336), where they are
-#: defined (the schema) and where the CLI's help text states them
-ALLOWED = {("model/schema.py", "ism"), ("model/schema.py", "iso6336"), ("cli.py", "ism")}
+#: the model-file contract's documented defaults (solver ism, stiffness iso6336), where they are defined
+ALLOWED = {("model/schema.py", "ism"), ("model/schema.py", "iso6336")}
 
 
 @pytest.fixture(autouse=True)
