@@ -1,0 +1,210 @@
+"""Harmonic balance through contact loss (solver plugin ``hbm``).
+
+Periodic orbits of the unilateral problem of :class:`~.problem.ContactModel`
+
+    M δ̈ + C δ̇ + K_c δ + Σ_s Σ_i k_si max(0, o_si + w_si·δ) w_si = f(t)
+
+on the harmonics of the base period up to f_max = n_f × max mesh frequency,
+by the alternating frequency–time scheme on the problem's N samples and
+Newton iterations with the exact Jacobian (the active-cell pattern of every
+sample; :mod:`.hbm_aft`). Newton starts from the full-contact linear orbit
+(what ISM/Hill compute), so without any separation the first step is the
+answer and equals Hill's harmonic balance to round-off. A problem without a
+contact model (or ``contact=False``) is balanced linearly (eq. 22, Hill).
+
+Reported: ``converged``, ``iterations``, ``stable`` (Floquet multipliers of the
+system linearised on the orbit, the active pattern per sample; the force law is
+continuous, so no saltation term), and in ``info``: ``contact_loss``,
+``total_contact_loss``, ``min_deflection`` (as Newmark's contact path),
+``separation_fraction`` (per mesh: share of the period with every active cell
+of the mesh out of contact), ``partial_separation_fraction``, the truncation
+estimates (residual on harmonics H+1..2H), ``harmonics``, ``coefficients``.
+A Newton failure comes back with ``converged=False`` and a NaN response (the
+last iterate in ``info["last_iterate"]``).
+
+``continuation(problem, period_range=(T_a, T_b))`` follows the branch by
+pseudo-arclength (:mod:`.hbm_continuation`) and returns an xarray Dataset
+along ``point``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+import xarray as xr
+
+from ..errors import InputError
+from ..plugins.base import Param, Solution
+from ..units import unit_attrs
+from .common import PeriodicSolver, check_problem
+from .hbm_continuation import trace
+from .hbm_system import HBSystem, bifurcation_type, harmonics_for
+from .problem import ParametricProblem
+
+
+class HarmonicBalance(PeriodicSolver):
+    """Harmonic balance (AFT + exact-Jacobian Newton) on the unilateral cell law, with continuation."""
+
+    name: ClassVar[str] = "hbm"
+    description: ClassVar[str] = "Harmonic balance through contact loss (AFT, Newton, Floquet, continuation)"
+    #: the problem should carry its ContactModel (issue 17: the core reads this)
+    uses_contact_model: ClassVar[bool] = True
+    parameters: ClassVar[dict[str, Param]] = {
+        "n_f": Param(None, 10.0, "f_max = n_f × max mesh frequency (§4.3) [-]", minimum=0.0),
+        "harmonics": Param(None, 0, "number of harmonics H of the base period (0: from n_f); H < N/2", kind="int", minimum=0),
+        "tolerance": Param(None, 1e-10, "Newton: |R| / |f| below this (harmonic residual relative to the forcing) [-]", minimum=0.0),
+        "max_iterations": Param(None, 50, "maximum Newton iterations", kind="int", minimum=1),
+        "contact": Param(None, True, "use the problem's ContactModel (unilateral law); False: linear eq. 22", kind="bool"),
+        "stability": Param(None, True, "Floquet multipliers of the orbit's linearisation (stable)", kind="bool"),
+        "floquet_substeps": Param(None, 1, "sub-intervals per sample in the Floquet monodromy", kind="int", minimum=1),
+        "truncation": Param(None, True, "estimate the truncation error (residual with 2× harmonics)", kind="bool"),
+        "step": Param(None, 0.01, "continuation: initial arclength step (scaled: the range is 1) [-]", minimum=0.0),
+        "min_step": Param(None, 1e-6, "continuation: smallest arclength step [-]", minimum=0.0),
+        "max_step": Param(None, 0.05, "continuation: largest arclength step [-]", minimum=0.0),
+        "max_angle": Param(None, 15.0, "continuation: largest turn of the tangent per step [deg]", minimum=0.0, maximum=90.0),
+        "max_points": Param(None, 2000, "continuation: maximum number of points", kind="int", minimum=2),
+        "max_corrector_iterations": Param(None, 10, "continuation: Newton iterations of a corrector", kind="int", minimum=1),
+    }
+
+    # -- single orbit ------------------------------------------------------
+    def _system(self, p: ParametricProblem, o: dict[str, Any], force2: np.ndarray | None = None) -> HBSystem:
+        H = harmonics_for(p, o["n_f"], o["harmonics"])
+        return HBSystem(p, H, use_contact=bool(o["contact"]), force2=force2)
+
+    def _solve(self, problem: ParametricProblem, **o: Any) -> Solution:
+        p = check_problem(problem)
+        return self._orbit(p, o, None)[0]
+
+    def _orbit(self, p: ParametricProblem, o: dict[str, Any], X0: np.ndarray | None) -> tuple[Solution, np.ndarray]:
+        sys = self._system(p, o)
+        Om = 2 * np.pi / p.period
+        with np.errstate(over="ignore", invalid="ignore"):
+            res = sys.newton(sys.linear_start(Om) if X0 is None else X0, Om, o["tolerance"], o["max_iterations"])
+            if not res["converged"] and X0 is not None:  # the neighbour's orbit was a bad guess
+                res = sys.newton(sys.linear_start(Om), Om, o["tolerance"], o["max_iterations"])
+        return report(sys, res["X"], Om, res["tangent"], res["converged"], res["iterations"], res["residuals"], o), res["X"]
+
+    def solve_batch(self, problems: Sequence[ParametricProblem], **options: Any) -> list[Solution]:
+        """Orbits in the given order, each Newton started from the previous orbit (a run-up or run-down)."""
+        problems = [check_problem(p) for p in problems]
+        o = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
+        out, X = [], None
+        for i, p in enumerate(problems):
+            if i and not problems[0].same_structure(p):
+                X = None
+            sol, Xn = self._orbit(p, o, X)
+            out.append(sol)
+            X = Xn if sol.converged else None
+        return out
+
+    # -- continuation ------------------------------------------------------
+    def continuation(self, problem: ParametricProblem, period_range: tuple[float, float], **options: Any) -> xr.Dataset:
+        """Follow the branch of orbits from period T_a to T_b [s] (the problem's force is kept).
+
+        Returns a Dataset along ``point``: ``period(point)`` [s], ``response(point, dof, sample)``,
+        ``stable(point)``, ``bifurcation(point)`` ("fold", "period_doubling" or ""),
+        ``separation_fraction(point, mesh)``, ``spectral_radius(point)``, ``iterations(point)``,
+        ``peak_to_peak(point, dof)`` and, when the problem has ``dte_vectors``, ``dte(point, mesh, sample)``.
+        """
+        p = check_problem(problem)
+        try:
+            Ta, Tb = (float(v) for v in period_range)
+        except (TypeError, ValueError):
+            raise InputError(f"expected two periods in s, got {period_range!r}", "period_range") from None
+        if not (Ta > 0 and Tb > 0 and np.isfinite(Ta) and np.isfinite(Tb)) or Ta == Tb:
+            raise InputError(f"expected two distinct positive periods in s, got {period_range!r}", "period_range")
+        o = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
+        sys = self._system(p, o)
+        branch = follow(sys, 2 * np.pi / Ta, 2 * np.pi / Tb, o)
+        return branch_dataset(sys, branch, o)
+
+
+def report(sys: HBSystem, X: np.ndarray, Om: float, Kt: np.ndarray, converged: bool, iterations: int,
+           residuals: list[float], o: dict[str, Any]) -> Solution:
+    """The Solution of one orbit, with its diagnostics (see the module docstring)."""
+    p = sys.problem
+    info: dict[str, Any] = {"path": "contact" if sys.law.contact else "linear", "harmonics": sys.H,
+                            "f_max": sys.H * Om / (2 * np.pi), "unknowns": sys.size,
+                            "residual": residuals[-1] if residuals else float("nan")}
+    if not converged or not np.all(np.isfinite(X)):
+        info["last_iterate"] = sys.response(X) if np.all(np.isfinite(X)) else None
+        return Solution(np.full((p.n_dof, p.n_samples), np.nan), False, iterations, None, residuals, info)
+    resp = sys.response(X)
+    info["coefficients"] = X.reshape(sys.basis.Q, sys.n).copy()
+    if sys.law.contact:
+        info.update(p.contact.diagnostics(resp))
+        total, partial = sys.law.separated_fraction(resp)
+        info["separation_fraction"], info["partial_separation_fraction"] = total, partial
+    stable = None
+    if o["stability"]:
+        fl = sys.floquet(Kt, Om, o["floquet_substeps"])
+        stable = fl.stable
+        info.update(floquet_multipliers=fl.multipliers, spectral_radius=fl.spectral_radius)
+    if o["truncation"]:
+        info.update(sys.truncation(X, Om, Kt))
+    return Solution(resp, True, iterations, stable, residuals, info)
+
+
+def follow(sys: HBSystem, Om_a: float, Om_b: float, o: dict[str, Any]) -> dict[str, Any]:
+    """Trace the branch and report every point as a Solution, with fold / period-doubling flags."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        br = trace(sys, Om_a, Om_b, o)
+    pts = br["points"]
+    sols, flags, mu_prev = [], [], None
+    for i, pt in enumerate(pts):
+        s = report(sys, pt["X"], pt["Om"], pt["Kt"], True, pt["iterations"], [], o)
+        mu = s.info.get("floquet_multipliers")
+        # a fold is a turning point of the branch (a real multiplier through +1 there); a real
+        # multiplier through −1 between two neighbours is a period doubling
+        pd = mu is not None and bifurcation_type(mu_prev, mu) == "period_doubling"
+        flag = "fold" if br["folds"][i] else ("period_doubling" if pd else "")
+        sols.append(s)
+        flags.append(flag)
+        mu_prev = mu
+    return {"omega": np.array([pt["Om"] for pt in pts]), "solutions": sols, "bifurcation": flags,
+            "status": br["status"], "dlambda_ds": np.array([pt["tangent"][-1] for pt in pts])}
+
+
+def branch_dataset(sys: HBSystem, branch: dict[str, Any], o: dict[str, Any]) -> xr.Dataset:
+    """The solver-level continuation dataset (dims point, dof, sample, mesh)."""
+    p = sys.problem
+    sols = branch["solutions"]
+    P, n, N = len(sols), p.n_dof, p.n_samples
+    resp = np.stack([s.response for s in sols]) if P else np.zeros((0, n, N))
+    S = p.n_meshes if not sys.law.contact else p.contact.n_meshes
+
+    def per_mesh(key: str) -> np.ndarray:
+        if not sys.law.contact:
+            return np.zeros((P, S))
+        return np.array([s.info[key] for s in sols]).reshape(P, S)
+
+    data = {
+        "response": (("point", "dof", "sample"), resp, unit_attrs(None, "periodic response δ(t_j) (problem units)")),
+        "peak_to_peak": (("point", "dof"), np.ptp(resp, axis=-1) if P else np.zeros((0, n)), unit_attrs(None)),
+        "stable": (("point",), np.array([bool(s.stable) for s in sols], dtype=bool),
+                   {"long_name": "Floquet stability of the orbit (linearised on its active-cell pattern)"}),
+        "bifurcation": (("point",), np.array(branch["bifurcation"], dtype=object if P else str)),
+        "spectral_radius": (("point",), np.array([s.info.get("spectral_radius", np.nan) for s in sols]),
+                            unit_attrs(None, "largest Floquet multiplier modulus")),
+        "iterations": (("point",), np.array([s.iterations for s in sols], dtype=int)),
+        "separation_fraction": (("point", "mesh"), per_mesh("separation_fraction"),
+                                unit_attrs(None, "share of the period with every active cell of the mesh apart")),
+        "contact_loss": (("point", "mesh"), per_mesh("contact_loss").astype(bool)),
+        "total_contact_loss": (("point", "mesh"), per_mesh("total_contact_loss").astype(bool)),
+        "truncation_error": (("point",), np.array([s.info.get("truncation_error", np.nan) for s in sols]),
+                             unit_attrs(None, "response change implied by the residual on harmonics H+1..2H")),
+        "dlambda_ds": (("point",), branch["dlambda_ds"], unit_attrs(None, "Ω component of the unit tangent")),
+    }
+    if p.dte_vectors is not None:
+        data["dte"] = (("point", "mesh", "sample"), np.einsum("sn,pnj->psj", p.dte_vectors, resp),
+                       unit_attrs("m", "dynamic transmission error (about the static value)"))
+    period = 2 * np.pi / branch["omega"] if P else np.zeros(0)
+    return xr.Dataset(
+        data,
+        coords={"point": np.arange(P), "period": ("point", period, unit_attrs("s", "base period")),
+                "frequency": ("point", 1 / period if P else period, unit_attrs("Hz", "base frequency 1/T"))},
+        attrs={"solver": "hbm", "status": branch["status"], "harmonics": sys.H,
+               "solver_options": repr(dict(sorted(o.items())))},
+    )

@@ -1,0 +1,167 @@
+"""The harmonic-balance residual of one problem as a function of (X, Ω), its Newton solve and the
+diagnostics of an orbit (stability, separation, truncation). See :mod:`.hbm_aft` for the scheme."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .floquet import floquet_samples
+from .hbm_aft import Basis, ForceLaw
+from .problem import ParametricProblem
+
+
+def harmonics_for(problem: ParametricProblem, n_f: float, harmonics: int) -> int:
+    """H: ``harmonics`` if > 0, else f_max = n_f × max mesh frequency in harmonics of T; H < N/2."""
+    N = problem.n_samples
+    H = int(harmonics) if harmonics > 0 else int(np.floor(n_f * problem.max_frequency * problem.period + 1e-9))
+    return max(1, min(H, (N - 1) // 2))
+
+
+@dataclass
+class HBSystem:
+    """R(X, Ω) = Λ(Ω) X + P F(E X) − P (f_0 + Ω² f_2) for one problem (Ω = 2π/T)."""
+
+    problem: ParametricProblem
+    H: int
+    use_contact: bool = True
+    force2: np.ndarray | None = None  # (n, N) force per (rad/s)² of Ω (inertial terms), or None
+    law: ForceLaw = field(init=False)
+    basis: Basis = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.law = ForceLaw(self.problem, self.use_contact)
+        self.basis = Basis(self.H, self.problem.n_samples)
+        self.n = self.problem.n_dof
+        self.size = self.basis.Q * self.n
+        self._F0 = self.basis.to_freq(self.law.force)
+        self._F2 = None if self.force2 is None else self.basis.to_freq(self.force2)
+
+    # -- pieces -------------------------------------------------------------
+    def omega(self, period: float) -> float:
+        return 2 * np.pi / period
+
+    def forcing(self, Om: float) -> np.ndarray:
+        return self._F0 if self._F2 is None else self._F0 + Om**2 * self._F2
+
+    def force_scale(self, Om: float) -> float:
+        return float(max(np.linalg.norm(self.forcing(Om)), 1e-300))
+
+    def lam(self, Om: float) -> np.ndarray:
+        return self.basis.dynamic_matrix(self.law.K0, self.law.C, self.law.M, Om).reshape(self.size, self.size)
+
+    def residual(self, X: np.ndarray, Om: float) -> tuple[np.ndarray, np.ndarray]:
+        """R (Q·n,) and the tangent samples (N, n, n) at coefficients X (Q·n,)."""
+        Xq = X.reshape(self.basis.Q, self.n)
+        x = self.basis.to_time(Xq)
+        F, Kt = self.law.evaluate(x)
+        R = self.lam(Om) @ X + (self.basis.to_freq(F) - self.forcing(Om)).ravel()
+        return R, Kt
+
+    def jacobian(self, Kt: np.ndarray, Om: float) -> np.ndarray:
+        return self.lam(Om) + self.basis.tangent_matrix(Kt).reshape(self.size, self.size)
+
+    def d_omega(self, X: np.ndarray, Om: float) -> np.ndarray:
+        """∂R/∂Ω (Q·n,)."""
+        dL = self.basis.dynamic_matrix_derivative(self.law.C, self.law.M, Om).reshape(self.size, self.size)
+        out = dL @ X
+        if self._F2 is not None:
+            out -= 2 * Om * self._F2.ravel()
+        return out
+
+    def linear_start(self, Om: float) -> np.ndarray:
+        """The all-cells (full contact) linear solution: the ISM/Hill orbit of the linearisation."""
+        Kt, F0 = self.law.full_contact()
+        rhs = (self.forcing(Om) - self.basis.to_freq(F0)).ravel()
+        try:
+            return np.linalg.solve(self.jacobian(Kt, Om), rhs)
+        except np.linalg.LinAlgError:
+            return np.zeros(self.size)
+
+    # -- Newton -------------------------------------------------------------
+    def newton(self, X: np.ndarray, Om: float, tol: float, max_iterations: int) -> dict[str, Any]:
+        """Damped Newton with the exact (piecewise-constant) Jacobian from X at fixed Ω."""
+        scale = self.force_scale(Om)
+        R, Kt = self.residual(X, Om)
+        r = float(np.linalg.norm(R)) / scale
+        residuals = [r]
+        converged = bool(np.isfinite(r) and r < tol)
+        it = 0
+        while not converged and it < max_iterations:
+            it += 1
+            try:
+                dX = np.linalg.solve(self.jacobian(Kt, Om), -R)
+            except np.linalg.LinAlgError:
+                break
+            alpha = 1.0
+            while True:
+                Xn = X + alpha * dX
+                Rn, Ktn = self.residual(Xn, Om)
+                rn = float(np.linalg.norm(Rn)) / scale
+                if (np.isfinite(rn) and rn < (1 - 1e-4 * alpha) * r) or alpha < 1 / 256:
+                    break
+                alpha *= 0.5
+            X, R, Kt, r = Xn, Rn, Ktn, rn
+            residuals.append(r)
+            if not np.isfinite(r):
+                break
+            converged = r < tol
+        return {"X": X, "converged": bool(converged), "iterations": it, "residuals": residuals, "tangent": Kt}
+
+    # -- diagnostics --------------------------------------------------------
+    def response(self, X: np.ndarray) -> np.ndarray:
+        return self.basis.to_time(X.reshape(self.basis.Q, self.n))
+
+    def floquet(self, Kt: np.ndarray, Om: float, substeps: int = 1):  # noqa: ANN201
+        """Floquet multipliers of the system linearised on the orbit (active pattern per sample)."""
+        return floquet_samples(self.law.M, self.law.C, self.law.K0[None] + Kt, 2 * np.pi / Om, substeps)
+
+    def truncation(self, X: np.ndarray, Om: float, Kt: np.ndarray) -> dict[str, float]:
+        """Residual of the orbit on harmonics H+1..2H (capped at (N−1)/2) and the response change it implies.
+
+        ``truncation_residual``: |R_{H+1..2H}| / |f| [-]; ``truncation_error``: the norm of the
+        response correction Λ_t⁻¹ R on those harmonics (Λ_t with the mean tangent) over the norm
+        of the dynamic response (harmonics ≥ 1) [-]. NaN when the samples hold no harmonic above H.
+        """
+        N, H = self.basis.N, self.H
+        H2 = min(2 * H, (N - 1) // 2)
+        if H2 <= H:
+            return {"truncation_residual": float("nan"), "truncation_error": float("nan"), "truncation_harmonics": H}
+        b2 = Basis(H2, N)
+        x = self.response(X)
+        F, _ = self.law.evaluate(x)
+        f = self.law.force if self.force2 is None else self.law.force + Om**2 * self.force2
+        R2 = b2.to_freq(F - f)  # (Q2, n): the linear part has no component above H
+        hi = b2.harmonic_of_row() > H
+        res = float(np.linalg.norm(R2[hi]) / self.force_scale(Om))
+        K0 = self.law.K0 + Kt.mean(axis=0)
+        L2 = b2.dynamic_matrix(K0, self.law.C, self.law.M, Om)
+        idx = np.nonzero(hi)[0]
+        corr = []
+        for h in range(H + 1, H2 + 1):
+            r = np.array([2 * h - 1, 2 * h])
+            A = L2[np.ix_(r, np.arange(self.n), r, np.arange(self.n))].reshape(2 * self.n, 2 * self.n)
+            corr.append(np.linalg.solve(A, R2[r].ravel()))
+        dyn = float(np.linalg.norm(X.reshape(self.basis.Q, self.n)[1:]))
+        err = float(np.linalg.norm(np.concatenate(corr)) / max(dyn, 1e-300)) if idx.size else float("nan")
+        return {"truncation_residual": res, "truncation_error": err, "truncation_harmonics": H2}
+
+
+def bifurcation_type(mu_prev: np.ndarray | None, mu: np.ndarray) -> str:
+    """"period_doubling" when the count of real multipliers < −1 changes, "fold" when that of
+    real multipliers > +1 changes, between two neighbouring orbits; else ""."""
+    if mu_prev is None:
+        return ""
+
+    def counts(m: np.ndarray) -> tuple[int, int]:
+        real = np.abs(m.imag) <= 1e-9 * np.maximum(np.abs(m), 1e-300)
+        return int(np.sum(real & (m.real < -1))), int(np.sum(real & (m.real > 1)))
+
+    a, b = counts(mu_prev), counts(mu)
+    if a[0] != b[0]:
+        return "period_doubling"
+    if a[1] != b[1]:
+        return "fold"
+    return ""
