@@ -59,6 +59,7 @@ class HarmonicBalance(PeriodicSolver):
         "contact": Param(None, True, "use the problem's ContactModel (unilateral law); False: linear eq. 22", kind="bool"),
         "stability": Param(None, True, "Floquet multipliers of the orbit's linearisation (stable)", kind="bool"),
         "floquet_substeps": Param(None, 1, "sub-intervals per sample in the Floquet monodromy", kind="int", minimum=1),
+        "fallback": Param(None, True, "if Newton fails from the full-contact orbit, reach the speed by continuation from a lower one (run-up)", kind="bool"),
         "truncation": Param(None, True, "estimate the truncation error (residual with 2× harmonics)", kind="bool"),
         "step": Param(None, 0.01, "continuation: initial arclength step (scaled: the range is 1) [-]", minimum=0.0),
         "min_step": Param(None, 1e-6, "continuation: smallest arclength step [-]", minimum=0.0),
@@ -84,7 +85,12 @@ class HarmonicBalance(PeriodicSolver):
             res = sys.newton(sys.linear_start(Om) if X0 is None else X0, Om, o["tolerance"], o["max_iterations"])
             if not res["converged"] and X0 is not None:  # the neighbour's orbit was a bad guess
                 res = sys.newton(sys.linear_start(Om), Om, o["tolerance"], o["max_iterations"])
-        return report(sys, res["X"], Om, res["tangent"], res["converged"], res["iterations"], res["residuals"], o), res["X"]
+            start = "full-contact orbit" if X0 is None else "given orbit"
+            if not res["converged"] and o["fallback"]:
+                res, start = _run_up(sys, Om, o, res)
+        sol = report(sys, res["X"], Om, res["tangent"], res["converged"], res["iterations"], res["residuals"], o)
+        sol.info["start"] = start
+        return sol, res["X"]
 
     def solve_batch(self, problems: Sequence[ParametricProblem], **options: Any) -> list[Solution]:
         """Orbits in the given order, each Newton started from the previous orbit (a run-up or run-down)."""
@@ -119,6 +125,20 @@ class HarmonicBalance(PeriodicSolver):
         sys = self._system(p, o)
         branch = follow(sys, 2 * np.pi / Ta, 2 * np.pi / Tb, o)
         return branch_dataset(sys, branch, o)
+
+
+def _run_up(sys: HBSystem, Om: float, o: dict[str, Any], failed: dict[str, Any]) -> tuple[dict[str, Any], str]:
+    """When Newton fails from the full-contact orbit (far from the answer through contact loss),
+    reach Ω by continuation from a lower frequency where it converges: the run-up orbit."""
+    for fac in (0.5, 0.25, 0.1):
+        br = trace(sys, fac * Om, Om, {**o, "max_points": max(o["max_points"], 200)})
+        if br["status"] == "reached the end of the range" and br["points"]:
+            pt = br["points"][-1]
+            res = sys.newton(pt["X"], Om, o["tolerance"], o["max_iterations"])
+            if res["converged"]:
+                res["iterations"] += sum(q["iterations"] for q in br["points"])
+                return res, f"run-up continuation from {fac:g} Ω ({len(br['points'])} points)"
+    return failed, "full-contact orbit (Newton failed; run-up continuation failed too)"
 
 
 def report(sys: HBSystem, X: np.ndarray, Om: float, Kt: np.ndarray, converged: bool, iterations: int,

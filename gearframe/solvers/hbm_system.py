@@ -38,6 +38,12 @@ class HBSystem:
         self.size = self.basis.Q * self.n
         self._F0 = self.basis.to_freq(self.law.force)
         self._F2 = None if self.force2 is None else self.basis.to_freq(self.force2)
+        # Λ(Ω) = Λ_0 + Ω Λ_1 + Ω² Λ_2, assembled once
+        b, L = self.basis, self.law
+        zero = np.zeros_like(L.M)
+        self._L0 = b.dynamic_matrix(L.K0, zero, zero, 1.0).reshape(self.size, self.size)
+        self._L1 = b.dynamic_matrix_derivative(L.C, zero, 0.0).reshape(self.size, self.size)
+        self._L2 = 0.5 * b.dynamic_matrix_derivative(zero, L.M, 1.0).reshape(self.size, self.size)
 
     # -- pieces -------------------------------------------------------------
     def omega(self, period: float) -> float:
@@ -50,7 +56,7 @@ class HBSystem:
         return float(max(np.linalg.norm(self.forcing(Om)), 1e-300))
 
     def lam(self, Om: float) -> np.ndarray:
-        return self.basis.dynamic_matrix(self.law.K0, self.law.C, self.law.M, Om).reshape(self.size, self.size)
+        return self._L0 + Om * self._L1 + Om**2 * self._L2
 
     def residual(self, X: np.ndarray, Om: float) -> tuple[np.ndarray, np.ndarray]:
         """R (Q·n,) and the tangent samples (N, n, n) at coefficients X (Q·n,)."""
@@ -65,8 +71,7 @@ class HBSystem:
 
     def d_omega(self, X: np.ndarray, Om: float) -> np.ndarray:
         """∂R/∂Ω (Q·n,)."""
-        dL = self.basis.dynamic_matrix_derivative(self.law.C, self.law.M, Om).reshape(self.size, self.size)
-        out = dL @ X
+        out = self._L1 @ X + 2 * Om * (self._L2 @ X)
         if self._F2 is not None:
             out -= 2 * Om * self._F2.ravel()
         return out
@@ -108,6 +113,8 @@ class HBSystem:
             if not np.isfinite(r):
                 break
             converged = r < tol
+            if it >= 10 and r > 0.5 * residuals[-10]:
+                break  # stagnation (a nonsmooth Newton can cycle between active patterns)
         return {"X": X, "converged": bool(converged), "iterations": it, "residuals": residuals, "tangent": Kt}
 
     # -- diagnostics --------------------------------------------------------
