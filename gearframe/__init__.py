@@ -22,12 +22,18 @@ except PackageNotFoundError:  # pragma: no cover
 __all__ = ["InputError", "SolverError", "SolverWarning", "Q_", "ureg", "quantify", "dequantify", "plugins", "solvers", "load", "mesh_report", "modal",
            "quasi_static", "run", "sweep", "ParametricProblem", "Model", "__version__"]
 
+__all__ += ["continuation"]
+
 
 def __getattr__(name: str):  # lazy: importing gearframe stays cheap for the CLI
     if name in ("mesh_report", "modal", "quasi_static", "run"):
         from . import api
 
         return getattr(api, name)
+    if name == "continuation":
+        from .analysis.continuation import continuation
+
+        return continuation
     if name == "sweep":
         from .analysis.sweep import sweep
 

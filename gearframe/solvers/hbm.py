@@ -39,7 +39,7 @@ from ..errors import InputError
 from ..plugins.base import Param, Solution
 from ..units import unit_attrs
 from .common import PeriodicSolver, check_problem
-from .hbm_continuation import trace
+from .hbm_continuation import reach, trace
 from .hbm_system import HBSystem, bifurcation_type, harmonics_for
 from .problem import ParametricProblem
 
@@ -78,31 +78,44 @@ class HarmonicBalance(PeriodicSolver):
         p = check_problem(problem)
         return self._orbit(p, o, None)[0]
 
-    def _orbit(self, p: ParametricProblem, o: dict[str, Any], X0: np.ndarray | None) -> tuple[Solution, np.ndarray]:
+    def _orbit(self, p: ParametricProblem, o: dict[str, Any], X0: np.ndarray | None,
+               Om0: float | None = None) -> tuple[Solution, np.ndarray]:
+        """One orbit: Newton from X0 (the orbit at Ω0, a neighbour) or from the full-contact orbit;
+        if that fails, continuation from Ω0 (a run-up/down across a jump), then from lower speeds."""
         sys = self._system(p, o)
         Om = 2 * np.pi / p.period
+        tol, maxit = o["tolerance"], o["max_iterations"]
         with np.errstate(over="ignore", invalid="ignore"):
-            res = sys.newton(sys.linear_start(Om) if X0 is None else X0, Om, o["tolerance"], o["max_iterations"])
+            res = sys.newton(sys.linear_start(Om) if X0 is None else X0, Om, tol, maxit)
+            start = "full-contact orbit" if X0 is None else "neighbour's orbit"
+            if not res["converged"] and X0 is not None and Om0 is not None and o["fallback"]:
+                br = trace(sys, Om0, Om, o, X0=X0, fallback=False)  # follow the branch from the neighbour
+                if br["status"] == "reached the end of the range" and br["points"]:
+                    r2 = sys.newton(br["points"][-1]["X"], Om, tol, maxit)
+                    if r2["converged"]:
+                        res, start = r2, f"continuation from the neighbour ({len(br['points'])} points)"
             if not res["converged"] and X0 is not None:  # the neighbour's orbit was a bad guess
-                res = sys.newton(sys.linear_start(Om), Om, o["tolerance"], o["max_iterations"])
-            start = "full-contact orbit" if X0 is None else "given orbit"
+                res = sys.newton(sys.linear_start(Om), Om, tol, maxit)
+                start = "full-contact orbit"
             if not res["converged"] and o["fallback"]:
-                res, start = _run_up(sys, Om, o, res)
+                res, start = reach(sys, Om, o, res)
         sol = report(sys, res["X"], Om, res["tangent"], res["converged"], res["iterations"], res["residuals"], o)
         sol.info["start"] = start
         return sol, res["X"]
 
     def solve_batch(self, problems: Sequence[ParametricProblem], **options: Any) -> list[Solution]:
-        """Orbits in the given order, each Newton started from the previous orbit (a run-up or run-down)."""
+        """Orbits in the given order, each started from the previous orbit (a run-up or run-down:
+        across a jump the branch is followed from the previous speed, so the order decides which
+        of two coexisting orbits is found)."""
         problems = [check_problem(p) for p in problems]
         o = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
-        out, X = [], None
+        out, X, Om0 = [], None, None
         for i, p in enumerate(problems):
-            if i and not problems[0].same_structure(p):
+            if i and not (problems[0].same_structure(p) and problems[0].n_samples == p.n_samples):
                 X = None
-            sol, Xn = self._orbit(p, o, X)
+            sol, Xn = self._orbit(p, o, X, Om0)
             out.append(sol)
-            X = Xn if sol.converged else None
+            X, Om0 = (Xn, 2 * np.pi / p.period) if sol.converged else (None, None)
         return out
 
     # -- continuation ------------------------------------------------------
@@ -125,20 +138,6 @@ class HarmonicBalance(PeriodicSolver):
         sys = self._system(p, o)
         branch = follow(sys, 2 * np.pi / Ta, 2 * np.pi / Tb, o)
         return branch_dataset(sys, branch, o)
-
-
-def _run_up(sys: HBSystem, Om: float, o: dict[str, Any], failed: dict[str, Any]) -> tuple[dict[str, Any], str]:
-    """When Newton fails from the full-contact orbit (far from the answer through contact loss),
-    reach Ω by continuation from a lower frequency where it converges: the run-up orbit."""
-    for fac in (0.5, 0.25, 0.1):
-        br = trace(sys, fac * Om, Om, {**o, "max_points": max(o["max_points"], 200)})
-        if br["status"] == "reached the end of the range" and br["points"]:
-            pt = br["points"][-1]
-            res = sys.newton(pt["X"], Om, o["tolerance"], o["max_iterations"])
-            if res["converged"]:
-                res["iterations"] += sum(q["iterations"] for q in br["points"])
-                return res, f"run-up continuation from {fac:g} Ω ({len(br['points'])} points)"
-    return failed, "full-contact orbit (Newton failed; run-up continuation failed too)"
 
 
 def report(sys: HBSystem, X: np.ndarray, Om: float, Kt: np.ndarray, converged: bool, iterations: int,

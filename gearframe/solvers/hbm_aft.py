@@ -97,6 +97,24 @@ class Basis:
             L[s, :, c, :] = -h * Om * C
         return L
 
+    def apply_dynamic(self, K0: np.ndarray, C: np.ndarray, M: np.ndarray, Om: float, X: np.ndarray) -> np.ndarray:
+        """Λ(Ω) X for X (Q, n), block by block (O(Q n²))."""
+        h = self.harmonic_of_row()[:, None] * Om
+        out = X @ K0.T - h**2 * (X @ M.T)
+        CX = X @ C.T
+        out[1::2] += h[1::2] * CX[2::2]  # a_h row: + hΩ C b_h
+        out[2::2] -= h[2::2] * CX[1::2]  # b_h row: − hΩ C a_h
+        return out
+
+    def add_dynamic(self, J: np.ndarray, K0: np.ndarray, C: np.ndarray, M: np.ndarray, Om: float) -> None:
+        """J (Q, n, Q, n) += Λ(Ω), in place."""
+        q = np.arange(self.Q)
+        h = self.harmonic_of_row() * Om
+        J[q, :, q, :] += K0[None] - (h**2)[:, None, None] * M[None]
+        c, s = q[1::2], q[2::2]
+        J[c, :, s, :] += h[1::2, None, None] * C[None]
+        J[s, :, c, :] -= h[2::2, None, None] * C[None]
+
     def dynamic_matrix_derivative(self, C: np.ndarray, M: np.ndarray, Om: float) -> np.ndarray:
         """∂Λ/∂Ω (Q, n, Q, n)."""
         n = C.shape[0]
@@ -124,13 +142,13 @@ class Basis:
         Jcc[0] *= 0.5
         Jcs[0] *= 0.5
         n = Kt.shape[1]
-        J = np.zeros((self.Q, self.Q, n, n))
+        J = np.zeros((self.Q, n, self.Q, n))
         cr, sr = self.cos_rows, self.sin_rows
-        J[np.ix_(cr, cr)] = Jcc
-        J[np.ix_(sr, cr)] = Jsc[1:]
-        J[np.ix_(cr, sr)] = Jcs[:, 1:]
-        J[np.ix_(sr, sr)] = Jss[1:, 1:]
-        return J.transpose(0, 2, 1, 3)
+        J[cr[:, None], :, cr[None, :], :] = Jcc
+        J[sr[:, None], :, cr[None, :], :] = Jsc[1:]
+        J[cr[:, None], :, sr[None, :], :] = Jcs[:, 1:]
+        J[sr[:, None], :, sr[None, :], :] = Jss[1:, 1:]
+        return J
 
 
 class ForceLaw:
@@ -159,7 +177,7 @@ class ForceLaw:
 
     def deflections(self, x: np.ndarray) -> np.ndarray:
         """Δ (N, C) of every cell for samples x (n, N)."""
-        return self.o + np.einsum("jcn,nj->jc", self.w, x)
+        return self.o + np.matmul(self.w, x.T[:, :, None])[..., 0]
 
     def evaluate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """F(x) (n, N) and its tangent (N, n, n) at samples x (n, N)."""
@@ -169,22 +187,23 @@ class ForceLaw:
         on = d > 0
         kd = np.where(on, self.k * d, 0.0)
         F = np.einsum("jc,jcn->nj", kd, self.w)
-        ka = np.where(on, self.k, 0.0)
-        Kt = np.einsum("jc,jcn,jcm->jnm", ka, self.w, self.w)
-        return F, Kt
+        return F, self._gram(np.where(on, self.k, 0.0))
+
+    def _gram(self, k: np.ndarray) -> np.ndarray:
+        """Σ_c k_jc w_jc w_jcᵀ (N, n, n), as batched BLAS products."""
+        return np.matmul((k[..., None] * self.w).transpose(0, 2, 1), self.w)
 
     def full_contact(self) -> tuple[np.ndarray, np.ndarray]:
         """The all-cells linearisation: tangent (N, n, n) and the constant part (n, N) of F."""
         if not self.contact:
             return self.dKt, np.zeros_like(self.force)
-        Kt = np.einsum("jc,jcn,jcm->jnm", self.k, self.w, self.w)
+        Kt = self._gram(self.k)
         F0 = np.einsum("jc,jcn->nj", self.k * self.o, self.w)
         return Kt, F0
 
     def separated_fraction(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Per mesh: fraction of the samples with every active cell out of contact (teeth apart),
-        and with at least one active cell of the mesh out of contact that is in contact in the
-        full-contact state... (here: any active cell with Δ ≤ 0)."""
+        """Per mesh: share of the samples with every active cell out of contact (teeth apart), and
+        with at least one active cell (k > 0) out of contact (Δ ≤ 0, partial loss)."""
         if not self.contact:
             return np.zeros(0), np.zeros(0)
         d = self.deflections(x)

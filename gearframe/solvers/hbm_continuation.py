@@ -25,6 +25,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import scipy.linalg as sla
 
 from .hbm_system import HBSystem
 
@@ -32,21 +33,37 @@ from .hbm_system import HBSystem
 def _scale(sys: HBSystem, Om_a: float, Om_b: float) -> float:
     Q, n = sys.basis.Q, sys.n
     best, static = 0.0, 0.0
-    for Om in np.linspace(Om_a, Om_b, 17):
+    for Om in np.linspace(Om_a, Om_b, 9):
         X = sys.linear_start(Om).reshape(Q, n)
         best = max(best, float(np.linalg.norm(X[1:])))
         static = max(static, float(np.linalg.norm(X[0])))
     return best if best > 1e-12 * static and best > 0 else max(static, 1e-300)
 
 
-def trace(sys: HBSystem, Om_a: float, Om_b: float, o: dict[str, Any], X0: np.ndarray | None = None) -> dict:
+def reach(sys: HBSystem, Om: float, o: dict[str, Any], failed: dict[str, Any]) -> tuple[dict[str, Any], str]:
+    """An orbit at Ω when Newton fails from the full-contact orbit (far from the answer through
+    contact loss): continuation from a lower frequency where it converges (the run-up orbit)."""
+    for fac in (0.5, 0.25, 0.1):
+        br = trace(sys, fac * Om, Om, {**o, "max_points": max(o["max_points"], 200)}, fallback=False)
+        if br["status"] == "reached the end of the range" and br["points"]:
+            res = sys.newton(br["points"][-1]["X"], Om, o["tolerance"], o["max_iterations"])
+            if res["converged"]:
+                res["iterations"] += sum(q["iterations"] for q in br["points"])
+                return res, f"run-up continuation from {fac:g} Ω ({len(br['points'])} points)"
+    return failed, "full-contact orbit (Newton failed; run-up continuation failed too)"
+
+
+def trace(sys: HBSystem, Om_a: float, Om_b: float, o: dict[str, Any], X0: np.ndarray | None = None,
+          fallback: bool = True) -> dict:
     """Follow the branch from Ω_a towards Ω_b; returns points (X, Ω, tangent, iterations) and a status."""
     tol, maxit = o["tolerance"], o["max_iterations"]
     sgn = 1.0 if Om_b >= Om_a else -1.0
     xs, Ws = _scale(sys, Om_a, Om_b), abs(Om_b - Om_a)
     start = sys.newton(sys.linear_start(Om_a) if X0 is None else X0, Om_a, tol, maxit)
+    if not start["converged"] and fallback and o.get("fallback", True):
+        start, _ = reach(sys, Om_a, o, start)
     if not start["converged"]:
-        return {"points": [], "status": "no converged orbit at the start", "scale": xs}
+        return {"points": [], "status": "no converged orbit at the start", "scale": xs, "folds": np.zeros(0, bool)}
     size = sys.size
 
     def bordered(X: np.ndarray, Om: float, Kt: np.ndarray, scale: float) -> tuple[np.ndarray, np.ndarray]:
@@ -81,8 +98,8 @@ def trace(sys: HBSystem, Om_a: float, Om_b: float, o: dict[str, Any], X0: np.nda
         y = np.concatenate([X / xs, [Om / Ws]])
         yp = y + ds * t
         yc = yp.copy()
-        ok, its = False, 0
-        for its in range(1, o["max_corrector_iterations"] + 1):  # noqa: B007
+        ok, its, lu = False, 0, None
+        for its in range(o["max_corrector_iterations"] + 1):  # noqa: B007
             Xc, Omc = yc[:size] * xs, yc[size] * Ws
             if not Omc > 0:
                 break
@@ -91,23 +108,28 @@ def trace(sys: HBSystem, Om_a: float, Om_b: float, o: dict[str, Any], X0: np.nda
             g = np.concatenate([R / scale, [t @ (yc - yp)]])
             if not np.all(np.isfinite(g)):
                 break
+            if its and np.linalg.norm(R) / scale < tol:
+                ok = True
+                break
+            if its == o["max_corrector_iterations"]:
+                break
             Ju, Jl = bordered(Xc, Omc, Ktc, scale)
             A = np.zeros((size + 1, size + 1))
             A[:size, :size], A[:size, size], A[size] = Ju, Jl, t
             try:
-                dy = np.linalg.solve(A, -g)
-            except np.linalg.LinAlgError:
+                lu = sla.lu_factor(A, check_finite=False)
+            except (ValueError, np.linalg.LinAlgError):
                 break
-            yc = yc + dy
-            if np.linalg.norm(R) / scale < tol and np.linalg.norm(dy) < 1e-9 * max(1.0, np.linalg.norm(yc)):
-                ok = True
-                break
+            yc = yc + sla.lu_solve(lu, -g, check_finite=False)
         if ok:
-            Xc, Omc = yc[:size] * xs, yc[size] * Ws
-            R, Ktc = sys.residual(Xc, Omc)
-            ok = bool(np.linalg.norm(R) / sys.force_scale(Omc) < tol)
-        if ok:
-            tn = tangent(Xc, Omc, Ktc, t)
+            # the tangent system [[J_u, J_λ], [tᵀ]] z = e is the corrector's matrix: reuse its LU
+            # (built one step before convergence; exact when the active pattern did not change)
+            rhs = np.zeros(size + 1)
+            rhs[size] = 1.0
+            tn = sla.lu_solve(lu, rhs, check_finite=False)
+            tn /= np.linalg.norm(tn)
+            if not np.all(np.isfinite(tn)):
+                tn = tangent(Xc, Omc, Ktc, t)
             if tn @ t < cos_max and ds > 2 * o["min_step"]:
                 ok = False
         if not ok:

@@ -63,11 +63,15 @@ class HBSystem:
         Xq = X.reshape(self.basis.Q, self.n)
         x = self.basis.to_time(Xq)
         F, Kt = self.law.evaluate(x)
-        R = self.lam(Om) @ X + (self.basis.to_freq(F) - self.forcing(Om)).ravel()
+        L = self.law
+        LX = self.basis.apply_dynamic(L.K0, L.C, L.M, Om, Xq)
+        R = (LX + self.basis.to_freq(F) - self.forcing(Om)).ravel()
         return R, Kt
 
     def jacobian(self, Kt: np.ndarray, Om: float) -> np.ndarray:
-        return self.lam(Om) + self.basis.tangent_matrix(Kt).reshape(self.size, self.size)
+        J = self.basis.tangent_matrix(Kt)
+        self.basis.add_dynamic(J, self.law.K0, self.law.C, self.law.M, Om)
+        return J.reshape(self.size, self.size)
 
     def d_omega(self, X: np.ndarray, Om: float) -> np.ndarray:
         """∂R/∂Ω (Q·n,)."""

@@ -1,4 +1,4 @@
-"""Marker registration for the solver tests (harmless if the project registers it too)."""
+"""Marker registration for the tests (harmless if the project registers it too)."""
 
 
 def pytest_configure(config) -> None:  # noqa: ANN001

@@ -1,0 +1,111 @@
+"""``gf.continuation``: a branch of periodic orbits through contact loss, followed in speed.
+
+The problem is built once with its cells (the unilateral law of
+:class:`~gearframe.solvers.ContactModel`); the only speed dependence is the
+time scale (Ω = speed / base-period revolutions) and the inertial forces
+∝ speed². The solver (``hbm``) traces the branch by pseudo-arclength, so it
+may fold back: the dataset runs along ``point`` with ``speed(point)``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..errors import InputError
+from ..model import load
+from ..units import unit_attrs
+from .problem import builder
+from .run import _BUILD_OPTS, results_dataset, speeds_array
+
+
+def continuation(model, speed=None, solver: str = "hbm", **opts: Any) -> xr.Dataset:
+    """Follow the branch of periodic orbits from ``speed[0]`` to ``speed[1]`` (driver speeds).
+
+    ``speed``: two speeds (a pint quantity or numbers in rad/s; None: the model's
+    ``operation.speed`` start and stop); the branch starts at the first, so
+    ``(low, high)`` is a run-up and ``(high, low)`` a run-down. Build options as in
+    :func:`gearframe.run` (``modes``, ``reduced``, ``damping``, ``selection``); the other
+    options go to the solver (``harmonics``, ``n_f``, ``step``, ``max_step``, ``max_points``…).
+
+    Returns the run dataset's variables along ``point`` (``dte(point, mesh, angle)``,
+    ``sf_te(point, mesh)``, ``te_total``, …) plus ``speed(point)`` [rad/s], ``sf_te_total``,
+    ``dte_max``, ``dte_min`` (point, mesh) [m], ``separation_fraction(point, mesh)``,
+    ``stable(point)``, ``bifurcation(point)`` ("fold", "period_doubling" or ""),
+    ``spectral_radius(point)`` and ``truncation_error(point)``; attrs as ``gf.run`` plus ``status``.
+    """
+    from .. import solvers as _solvers
+    from ..solvers.hbm import follow
+    from ..solvers.hbm_system import HBSystem, harmonics_for
+
+    model = load(model)
+    spec = model.spec
+    if speed is None:
+        sp = spec.operation.speed
+        speed = [sp.start, sp.stop]
+    ends = speeds_array(speed, model)
+    if ends.size != 2 or ends[0] == ends[1]:
+        raise InputError(f"expected two distinct speeds (start, end), got {ends.size} values", "speed")
+    slv = _solvers.get(solver)
+    if not hasattr(slv, "continuation"):
+        raise InputError(f"solver {solver!r} cannot follow a branch (use 'hbm')", "solver")
+    solver_opts = {k: v for k, v in opts.items() if k not in _BUILD_OPTS}
+    build = {k: opts[k] for k in _BUILD_OPTS if k in opts and opts[k] is not None}
+    if build.get("linearisation", "averaged") != "averaged":
+        raise InputError("continuation uses the cells themselves; linearisation must be 'averaged'", "linearisation")
+    o = slv.validate_parameters({**slv.params_raw(), **solver_opts}, f"solver {slv.name}")
+    o["contact"] = True
+    b = builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
+                damping=build.get("damping"), selection=build.get("selection", "strain_energy"), contact=True)
+    p1 = b.problem  # at 1 rad/s: period = 2π × base-period revolutions
+    revs = b.period_revs
+    force2 = None if b.inertial_force is None else b.inertial_force * revs**2  # per Ω², Ω = speed / revs
+    sys = HBSystem(p1, harmonics_for(p1, o["n_f"], o["harmonics"]), use_contact=True, force2=force2)
+    branch = follow(sys, ends[0] / revs, ends[1] / revs, o)
+    speeds = branch["omega"] * revs
+    sols = branch["solutions"]
+    if not sols:
+        raise InputError(f"no converged orbit at {ends[0]:.6g} rad/s to start the branch from ({branch['status']})",
+                         "speed")
+    ds = results_dataset(b, speeds, sols, slv.name, o)
+    return point_dataset(ds, speeds, sols, branch)
+
+
+def _sf(x: np.ndarray) -> np.ndarray:
+    """Shape factor of signals (..., N) as the run dataset's sf_te (eq. 33, mean excluded)."""
+    X = np.fft.rfft(x, axis=-1) / x.shape[-1]
+    return np.sqrt(np.sum(np.abs(2 * X[..., 1:]) ** 2, axis=-1))
+
+
+def point_dataset(ds: xr.Dataset, speeds: np.ndarray, sols: list, branch: dict) -> xr.Dataset:
+    """The run dataset of a branch re-indexed along ``point``, with the branch variables."""
+    P = len(sols)
+    ds = ds.rename({"speed": "point"})
+    sp_attrs = dict(ds["point"].attrs)
+    ds = ds.assign_coords(point=np.arange(P), speed=("point", speeds, sp_attrs))
+    S = ds.sizes["mesh"]
+    sep = np.array([s.info["separation_fraction"] for s in sols]).reshape(P, S)
+    part = np.array([s.info["partial_separation_fraction"] for s in sols]).reshape(P, S)
+    new = {
+        "dte_max": (("point", "mesh"), ds.dte.max("angle").values, unit_attrs("m", "largest DTE over the period")),
+        "dte_min": (("point", "mesh"), ds.dte.min("angle").values, unit_attrs("m", "smallest DTE over the period")),
+        "separation_fraction": (("point", "mesh"), sep,
+                                unit_attrs(None, "share of the period with every active cell of the mesh apart")),
+        "partial_separation_fraction": (("point", "mesh"), part,
+                                        unit_attrs(None, "share of the period with some active cell apart")),
+        "bifurcation": (("point",), np.array(branch["bifurcation"], dtype=object),
+                        {"long_name": "fold (turning point) or period doubling at this point, else ''"}),
+        "spectral_radius": (("point",), np.array([s.info.get("spectral_radius", np.nan) for s in sols]),
+                            unit_attrs(None, "largest Floquet multiplier modulus")),
+        "truncation_error": (("point",), np.array([s.info.get("truncation_error", np.nan) for s in sols]),
+                             unit_attrs(None, "response change implied by the residual on harmonics H+1..2H")),
+    }
+    if "sf_te_total" not in ds:
+        new["sf_te_total"] = (("point", "mesh"), _sf(ds.te_total.values),
+                              unit_attrs("m", "shape factor of the total TE (eq. 33, mean excluded)"))
+    ds = ds.assign(new)
+    ds.attrs.update(status=branch["status"], harmonics=int(sols[0].info["harmonics"]),
+                    direction="up" if speeds[-1] >= speeds[0] else "down")
+    return ds

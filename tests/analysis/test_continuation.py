@@ -1,0 +1,79 @@
+"""``gf.continuation``: the branch of a catalog unit at low load through tooth separation (solver hbm)."""
+
+from __future__ import annotations
+
+import copy
+import warnings
+
+import numpy as np
+import pytest
+
+import gearframe as gf
+
+pytestmark = pytest.mark.filterwarnings("ignore")
+
+
+def _light(torque: str = "75 N*m"):
+    raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
+    raw["operation"]["torque"] = torque  # 5 % of the nominal 1500 N·m
+    return gf.load(raw)
+
+
+@pytest.fixture(scope="module")
+def branches():
+    m = _light()
+    return m, gf.continuation(m, speed=(300.0, 345.0)), gf.continuation(m, speed=(345.0, 300.0))
+
+
+def test_dataset_contract(branches) -> None:
+    m, up, _ = branches
+    assert up.sizes["point"] > 10 and up.sizes["mesh"] == 1
+    assert up.speed.dims == ("point",) and up.speed.attrs["units"] == "rad/s"
+    for v in ("sf_te", "sf_te_total", "dte_max", "dte_min", "separation_fraction"):
+        assert up[v].dims == ("point", "mesh"), v
+    for v in ("stable", "bifurcation"):
+        assert up[v].dims == ("point",)
+    assert up.stable.dtype == bool and set(up.bifurcation.values) <= {"", "fold", "period_doubling"}
+    assert (up.dte_max >= up.dte_min).all() and ((up.separation_fraction >= 0) & (up.separation_fraction <= 1)).all()
+    assert up.attrs["solver"] == "hbm" and up.attrs["model_hash"] == m.content_hash
+    assert up.attrs["direction"] == "up" and up.attrs["status"] == "reached the end of the range"
+    assert up.speed.values[0] == pytest.approx(300.0) and up.speed.values[-1] == pytest.approx(345.0)
+    assert up.converged.all()
+
+
+def test_jump_with_two_folds_and_hysteresis(branches) -> None:
+    _, up, down = branches
+    for br in (up, down):
+        folds = np.sort(br.speed.values[br.bifurcation.values == "fold"])
+        assert folds.size == 2
+        assert 310 < folds[0] < 325 and 325 < folds[1] < 335  # band of coexistence
+        # the middle (unstable) part lies between the folds and separates more
+        i0, i1 = np.sort(np.nonzero(br.bifurcation.values == "fold")[0])
+        assert not br.stable.values[i0 + 1:i1].any()
+    # the whole branch is traced both ways: the same folds within 0.1 rad/s
+    fu = np.sort(up.speed.values[up.bifurcation.values == "fold"])
+    fd = np.sort(down.speed.values[down.bifurcation.values == "fold"])
+    np.testing.assert_allclose(fu, fd, atol=0.1)
+    # outside the band one orbit: the two directions agree
+    for s in (300.0, 345.0):
+        a = up.sf_te.values[np.argmin(np.abs(up.speed.values - s)), 0]
+        b = down.sf_te.values[np.argmin(np.abs(down.speed.values - s)), 0]
+        assert a == pytest.approx(b, rel=1e-6)
+    # teeth apart on both stable branches at 5 % torque, more on the upper one
+    assert up.separation_fraction.values[0, 0] > 0.1 and up.separation_fraction.values[-1, 0] > 0.5
+
+
+@pytest.mark.slow
+def test_sf_against_contact_newmark() -> None:
+    # one speed on each side of the band, Newmark from the full-contact orbit, 400 periods
+    m = _light()
+    speeds = np.array([280.0, 340.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        nm = gf.run(m, speeds, solver="newmark", tolerance=1e-4)
+    br = gf.continuation(m, speed=(270.0, 350.0))
+    for i, s in enumerate(speeds):
+        j = np.argmin(np.abs(br.speed.values - s))  # the branch is monotone in speed there
+        w = slice(max(j - 2, 0), j + 3)
+        sf = np.interp(s, br.speed.values[w], br.sf_te.values[w, 0])
+        assert sf == pytest.approx(nm.sf_te.values[i, 0], rel=2e-2)
