@@ -37,7 +37,7 @@ def continuation(model, speed=None, solver: str = "hbm", **opts: Any) -> xr.Data
     ``spectral_radius(point)`` and ``truncation_error(point)``; attrs as ``gf.run`` plus ``status``.
     """
     from .. import solvers as _solvers
-    from ..solvers.hbm import follow
+    from ..solvers.hbm import check_size, follow
     from ..solvers.hbm_system import HBSystem, harmonics_for
 
     model = load(model)
@@ -62,7 +62,9 @@ def continuation(model, speed=None, solver: str = "hbm", **opts: Any) -> xr.Data
     p1 = b.problem  # at 1 rad/s: period = 2π × base-period revolutions
     revs = b.period_revs
     force2 = None if b.inertial_force is None else b.inertial_force * revs**2  # per Ω², Ω = speed / revs
-    sys = HBSystem(p1, harmonics_for(p1, o["n_f"], o["harmonics"]), use_contact=True, force2=force2)
+    H = harmonics_for(p1, o["n_f"], o["harmonics"])
+    check_size(p1, H, o)
+    sys = HBSystem(p1, H, use_contact=True, force2=force2)
     branch = follow(sys, ends[0] / revs, ends[1] / revs, o)
     speeds = branch["omega"] * revs
     sols = branch["solutions"]

@@ -59,6 +59,7 @@ class HarmonicBalance(PeriodicSolver):
         "contact": Param(None, True, "use the problem's ContactModel (unilateral law); False: linear eq. 22", kind="bool"),
         "stability": Param(None, True, "Floquet multipliers of the orbit's linearisation (stable)", kind="bool"),
         "floquet_substeps": Param(None, 1, "sub-intervals per sample in the Floquet monodromy", kind="int", minimum=1),
+        "max_unknowns": Param(None, 8000, "largest number of harmonic unknowns (2H+1)·n for the dense Newton", kind="int", minimum=1),
         "fallback": Param(None, True, "if Newton fails from the full-contact orbit, reach the speed by continuation from a lower one (run-up)", kind="bool"),
         "truncation": Param(None, True, "estimate the truncation error (residual with 2× harmonics)", kind="bool"),
         "step": Param(None, 0.01, "continuation: initial arclength step (scaled: the range is 1) [-]", minimum=0.0),
@@ -72,6 +73,7 @@ class HarmonicBalance(PeriodicSolver):
     # -- single orbit ------------------------------------------------------
     def _system(self, p: ParametricProblem, o: dict[str, Any], force2: np.ndarray | None = None) -> HBSystem:
         H = harmonics_for(p, o["n_f"], o["harmonics"])
+        check_size(p, H, o)
         return HBSystem(p, H, use_contact=bool(o["contact"]), force2=force2)
 
     def _solve(self, problem: ParametricProblem, **o: Any) -> Solution:
@@ -138,6 +140,17 @@ class HarmonicBalance(PeriodicSolver):
         sys = self._system(p, o)
         branch = follow(sys, 2 * np.pi / Ta, 2 * np.pi / Tb, o)
         return branch_dataset(sys, branch, o)
+
+
+def check_size(p: ParametricProblem, H: int, o: dict[str, Any]) -> None:
+    """The dense Newton needs (Q·n)² doubles: refuse clearly instead of exhausting memory."""
+    size = (2 * H + 1) * p.n_dof
+    if size > o["max_unknowns"]:
+        raise InputError(
+            f"{size} harmonic unknowns ({2 * H + 1} coefficients × {p.n_dof} dofs; dense Jacobian "
+            f"{size * size * 8 / 1e9:.1f} GB) exceed max_unknowns = {o['max_unknowns']}: lower n_f or "
+            "harmonics, or the number of modes (a base period holding many mesh periods needs a "
+            "Newton-Krylov solver, not available yet)", "solver hbm.max_unknowns")
 
 
 def report(sys: HBSystem, X: np.ndarray, Om: float, Kt: np.ndarray, converged: bool, iterations: int,

@@ -112,6 +112,13 @@ def test_non_convergence_is_reported() -> None:
     assert s.stable is None
 
 
+def test_too_many_unknowns_is_an_input_error() -> None:
+    from gearframe.errors import InputError
+
+    with pytest.raises(InputError, match="max_unknowns"):
+        get("hbm").solve(ltp3(), harmonics=20, max_unknowns=100)
+
+
 def test_two_dof_against_time_integration() -> None:
     # above the first mode's (tiny) fold: one stable orbit, teeth apart ≈ 30 % of the period
     r = 0.80
