@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import gearframe as gf
-from gearframe.analysis.problem import builder
+from gearframe.analysis.reduction import reduced_system
 from gearframe.analysis.run import results_dataset
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -67,7 +67,7 @@ def main() -> None:
     t0 = time.perf_counter()
     nm = gf.run(m, speeds, solver="newmark")
     t_nm = time.perf_counter() - t0
-    b = builder(m, contact=True)
+    b = reduced_system(m, contact=True)
     slv = gf.solvers.get("hbm")
     t0 = time.perf_counter()
     sols = slv.solve_batch([b.at_speed(float(s)) for s in speeds])

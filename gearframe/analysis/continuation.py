@@ -17,18 +17,38 @@ import xarray as xr
 from ..errors import InputError
 from ..model import load
 from ..units import unit_attrs
-from .problem import builder
-from .run import _BUILD_OPTS, results_dataset, speeds_array
+from .options import BUILD_OPTIONS as _BUILD_OPTS
+from .reduction import reduced_system
+from .run import results_dataset, speeds_array
 
 
-def continuation(model, speed=None, solver: str = "hbm", **opts: Any) -> xr.Dataset:
+def _branch_solver(solver: str | None):
+    """The solver instance; None picks the first registered solver with a branch hook."""
+    from .. import solvers as _solvers
+    from ..plugins import available
+
+    capable = [n for n, info in available("solvers").items() if hasattr(info.cls, "follow_branch")]
+    if solver is None:
+        if not capable:
+            raise InputError("no registered solver can follow a branch (a solver with follow_branch)", "solver")
+        solver = capable[0]
+    slv = _solvers.get(solver)
+    if not hasattr(slv, "follow_branch"):
+        raise InputError(f"solver {solver!r} cannot follow a branch; solvers that can: {', '.join(capable) or 'none'}",
+                         "solver")
+    return slv
+
+
+def continuation(model, speed=None, solver: str | None = None, **opts: Any) -> xr.Dataset:
     """Follow the branch of periodic orbits from ``speed[0]`` to ``speed[1]`` (driver speeds).
 
     ``speed``: two speeds (a pint quantity or numbers in rad/s; None: the model's
     ``operation.speed`` start and stop); the branch starts at the first, so
-    ``(low, high)`` is a run-up and ``(high, low)`` a run-down. Build options as in
-    :func:`gearframe.run` (``modes``, ``reduced``, ``damping``, ``selection``); the other
-    options go to the solver (``harmonics``, ``n_f``, ``step``, ``max_step``, ``max_points``…).
+    ``(low, high)`` is a run-up and ``(high, low)`` a run-down. ``solver``: a solver
+    with a branch hook (``follow_branch``; None: the first registered one). Build
+    options as in :func:`gearframe.run` (``modes``, ``reduced``, ``damping``,
+    ``selection``); the other options go to the solver (``harmonics``, ``n_f``,
+    ``step``, ``max_step``, ``max_points``…).
 
     Returns the run dataset's variables along ``point`` (``dte(point, mesh, angle)``,
     ``sf_te(point, mesh)``, ``te_total``, …) plus ``speed(point)`` [rad/s], ``sf_te_total``,
@@ -36,10 +56,6 @@ def continuation(model, speed=None, solver: str = "hbm", **opts: Any) -> xr.Data
     ``stable(point)``, ``bifurcation(point)`` ("fold", "period_doubling" or ""),
     ``spectral_radius(point)`` and ``truncation_error(point)``; attrs as ``gf.run`` plus ``status``.
     """
-    from .. import solvers as _solvers
-    from ..solvers.hbm import check_size, follow
-    from ..solvers.hbm_system import HBSystem, harmonics_for
-
     model = load(model)
     spec = model.spec
     if speed is None:
@@ -48,30 +64,23 @@ def continuation(model, speed=None, solver: str = "hbm", **opts: Any) -> xr.Data
     ends = speeds_array(speed, model)
     if ends.size != 2 or ends[0] == ends[1]:
         raise InputError(f"expected two distinct speeds (start, end), got {ends.size} values", "speed")
-    slv = _solvers.get(solver)
-    if not hasattr(slv, "continuation"):
-        raise InputError(f"solver {solver!r} cannot follow a branch (use 'hbm')", "solver")
+    slv = _branch_solver(solver)
     solver_opts = {k: v for k, v in opts.items() if k not in _BUILD_OPTS}
     build = {k: opts[k] for k in _BUILD_OPTS if k in opts and opts[k] is not None}
     if build.get("linearisation", "averaged") != "averaged":
         raise InputError("continuation uses the cells themselves; linearisation must be 'averaged'", "linearisation")
-    o = slv.validate_parameters({**slv.params_raw(), **solver_opts}, f"solver {slv.name}")
-    o["contact"] = True
-    b = builder(model, modes_count=build.get("modes"), reduced=build.get("reduced", True),
-                damping=build.get("damping"), selection=build.get("selection", "strain_energy"), contact=True)
-    p1 = b.problem  # at 1 rad/s: period = 2π × base-period revolutions
-    revs = b.period_revs
-    force2 = None if b.inertial_force is None else b.inertial_force * revs**2  # per Ω², Ω = speed / revs
-    H = harmonics_for(p1, o["n_f"], o["harmonics"])
-    check_size(p1, H, o)
-    sys = HBSystem(p1, H, use_contact=True, force2=force2)
-    branch = follow(sys, ends[0] / revs, ends[1] / revs, o)
+    if not slv.wants_contact_model(solver_opts):
+        raise InputError("continuation follows orbits of the unilateral cell law: contact must be true", "contact")
+    b = reduced_system(model, **{**build, "contact": True})
+    revs = b.period_revs  # b.problem is at 1 rad/s; Ω = 2π/T = speed / revs
+    force2 = None if b.inertial_force is None else b.inertial_force * revs**2  # per Ω²
+    branch = slv.follow_branch(b.problem, (ends[0] / revs, ends[1] / revs), force2=force2, **solver_opts)
     speeds = branch["omega"] * revs
     sols = branch["solutions"]
     if not sols:
         raise InputError(f"no converged orbit at {ends[0]:.6g} rad/s to start the branch from ({branch['status']})",
                          "speed")
-    ds = results_dataset(b, speeds, sols, slv.name, o)
+    ds = results_dataset(b, speeds, sols, slv.name, branch["options"])
     return point_dataset(ds, speeds, sols, branch)
 
 

@@ -59,6 +59,7 @@ class HarmonicBalance(PeriodicSolver):
         "contact": Param(None, True, "use the problem's ContactModel (unilateral law); False: linear eq. 22", kind="bool"),
         "stability": Param(None, True, "Floquet multipliers of the orbit's linearisation (stable)", kind="bool"),
         "floquet_substeps": Param(None, 1, "sub-intervals per sample in the Floquet monodromy", kind="int", minimum=1),
+        "direction": Param(None, "given", "solve_batch / gf.run: follow the speeds in the given order, or sorted 'up' (run-up) or 'down' (run-down)", kind="str", choices=("given", "up", "down")),
         "max_unknowns": Param(None, 8000, "largest number of harmonic unknowns (2H+1)·n for the dense Newton", kind="int", minimum=1),
         "fallback": Param(None, True, "if Newton fails from the full-contact orbit, reach the speed by continuation from a lower one (run-up)", kind="bool"),
         "truncation": Param(None, True, "estimate the truncation error (residual with 2× harmonics)", kind="bool"),
@@ -111,14 +112,21 @@ class HarmonicBalance(PeriodicSolver):
         of two coexisting orbits is found)."""
         problems = [check_problem(p) for p in problems]
         o = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
-        out, X, Om0 = [], None, None
-        for i, p in enumerate(problems):
-            if i and not (problems[0].same_structure(p) and problems[0].n_samples == p.n_samples):
+        order = np.arange(len(problems))
+        if o["direction"] != "given":
+            order = np.argsort([-p.period if o["direction"] == "up" else p.period for p in problems], kind="stable")
+        out: list[Solution | None] = [None] * len(problems)
+        X, Om0, first = None, None, None
+        for i in order:
+            p = problems[i]
+            if first is not None and not (first.same_structure(p) and first.n_samples == p.n_samples):
                 X = None
+            first = first or p
             sol, Xn = self._orbit(p, o, X, Om0)
-            out.append(sol)
+            sol.info["order"] = int(np.nonzero(order == i)[0][0])
+            out[i] = sol
             X, Om0 = (Xn, 2 * np.pi / p.period) if sol.converged else (None, None)
-        return out
+        return out  # type: ignore[return-value]
 
     # -- continuation ------------------------------------------------------
     def continuation(self, problem: ParametricProblem, period_range: tuple[float, float], **options: Any) -> xr.Dataset:
@@ -140,6 +148,20 @@ class HarmonicBalance(PeriodicSolver):
         sys = self._system(p, o)
         branch = follow(sys, 2 * np.pi / Ta, 2 * np.pi / Tb, o)
         return branch_dataset(sys, branch, o)
+
+    def follow_branch(self, problem: ParametricProblem, frequency_range: tuple[float, float],
+                      force2: np.ndarray | None = None, **options: Any) -> dict[str, Any]:
+        """The branch hook of ``gf.continuation``: orbits from Ω_a to Ω_b [rad/s] (Ω = 2π/T).
+
+        The problem's force is f + Ω² ``force2`` (inertial terms; None: f). Returns
+        ``omega`` (P,), ``solutions`` (P Solutions), ``bifurcation`` (P str), ``status``,
+        ``dlambda_ds`` and the validated ``options``.
+        """
+        p = check_problem(problem)
+        o = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
+        Wa, Wb = (float(v) for v in frequency_range)
+        sys = self._system(p, o, force2)
+        return {**follow(sys, Wa, Wb, o), "options": o}
 
 
 def check_size(p: ParametricProblem, H: int, o: dict[str, Any]) -> None:

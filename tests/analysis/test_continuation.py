@@ -77,3 +77,17 @@ def test_sf_against_contact_newmark() -> None:
         w = slice(max(j - 2, 0), j + 3)
         sf = np.interp(s, br.speed.values[w], br.sf_te.values[w, 0])
         assert sf == pytest.approx(nm.sf_te.values[i, 0], rel=2e-2)
+
+
+@pytest.mark.slow
+def test_run_up_and_run_down_through_gf_run() -> None:
+    # gf.run builds the cells for hbm (uses_contact_model) and solve_batch follows the speeds:
+    # inside the band the run-up stays on the lower branch, the run-down on the upper one
+    m = _light()
+    speeds = [300.0, 324.0, 345.0]
+    up = gf.run(m, speeds, solver="hbm", direction="up")
+    down = gf.run(m, speeds, solver="hbm", direction="down")
+    assert up.converged.all() and down.converged.all() and up.attrs["solver"] == "hbm"
+    np.testing.assert_allclose(up.sf_te.values[[0, 2]], down.sf_te.values[[0, 2]], rtol=1e-6)
+    assert down.sf_te.values[1, 0] > 1.5 * up.sf_te.values[1, 0]
+    assert up.total_contact_loss.values.all()
