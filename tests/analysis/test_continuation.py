@@ -91,3 +91,14 @@ def test_run_up_and_run_down_through_gf_run() -> None:
     np.testing.assert_allclose(up.sf_te.values[[0, 2]], down.sf_te.values[[0, 2]], rtol=1e-6)
     assert down.sf_te.values[1, 0] > 1.5 * up.sf_te.values[1, 0]
     assert up.total_contact_loss.values.all()
+
+
+def test_sweep_accepts_hbm() -> None:
+    # a chunk of speeds goes to hbm's solve_batch (one run segment): the same orbits as gf.run
+    m = _light()
+    speeds = [250.0, 270.0, 280.0]
+    sw = gf.sweep(m, speed=speeds, over={"damping.modal": [0.1]}, solver="hbm", speed_chunk=3, compute=True,
+                  scheduler="synchronous")
+    r = gf.run(m, speeds, solver="hbm")
+    assert sw.converged.values.all() and r.total_contact_loss.values.any()
+    np.testing.assert_allclose(sw.sf_te.values.reshape(-1), r.sf_te.values.reshape(-1), rtol=1e-10)
