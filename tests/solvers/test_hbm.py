@@ -167,3 +167,36 @@ def test_run_up_and_run_down_land_on_the_two_branches() -> None:
         assert np.ptp(u) == pytest.approx(a, rel=1e-2)  # run-up: the branch in contact
         assert np.ptp(d) == pytest.approx(b, rel=1e-2)  # run-down: the separating branch
         assert b > 1.4 * a
+
+
+def test_unstable_orbit_with_a_multiplier_below_minus_one_doubles_its_period() -> None:
+    # 2-dof at 0.785 ω0: the period-1 orbit exists but one real Floquet multiplier is < −1;
+    # a time integration started on it leaves it for an orbit alternating from period to period
+    from scipy.integrate import solve_ivp
+
+    r = 0.785
+    s = get("hbm").solve_batch([two_dof_oscillator(x) for x in (0.80, 0.79, r)], harmonics=40)[-1]
+    mu = s.info["floquet_multipliers"]
+    assert s.converged and s.stable is False
+    assert abs(mu[0].imag) < 1e-9 and mu[0].real < -1.1  # a period-doubling multiplier
+    p = two_dof_oscillator(r)
+    c, T = p.contact, p.period
+    Om, Minv, w = 2 * np.pi / T, np.linalg.inv(p.mass), np.array([1.0, -1.0])
+    f, Kc, C = c.structural_force[:, 0], c.structural_stiffness, p.damping
+    e0, xs = 2e-6, 1e-5
+
+    def rhs(t, z):
+        x, v = z[:2], z[2:]
+        d = xs - e0 * np.sin(Om * t) + w @ x
+        return np.concatenate([v, Minv @ (f - Kc @ x - C @ v - 1e8 * max(d, 0.0) * w)])
+
+    X = s.info["coefficients"]
+    H = (X.shape[0] - 1) // 2
+    v0 = sum(Om * h * X[2 * h] for h in range(1, H + 1))  # δ̇(0) of the orbit
+    z0 = np.concatenate([s.response[:, 0] * (1 + 1e-6), v0])
+    sol = solve_ivp(rhs, (0, 150 * T), z0, method="DOP853", rtol=1e-8, atol=1e-16, t_eval=np.arange(151) * T)
+    dte = w @ sol.y[:2]
+    assert abs(dte[0] - w @ s.response[:, 0]) < 1e-3 * abs(dte[0])
+    late = dte[-10:]
+    assert np.abs(np.diff(late)).min() > 0.15 * np.abs(late).mean()  # alternates: not period 1
+    np.testing.assert_allclose(late[2:], late[:-2], rtol=0.05)  # (close to) period 2
