@@ -43,7 +43,7 @@ def _scale(sys: HBSystem, Om_a: float, Om_b: float) -> float:
 def reach(sys: HBSystem, Om: float, o: dict[str, Any], failed: dict[str, Any]) -> tuple[dict[str, Any], str]:
     """An orbit at Ω when Newton fails from the full-contact orbit (far from the answer through
     contact loss): continuation from a lower frequency where it converges (the run-up orbit)."""
-    for fac in (0.5, 0.25, 0.1):
+    for fac in (0.9, 0.75, 0.5, 0.25, 0.1):
         br = trace(sys, fac * Om, Om, {**o, "max_points": max(o["max_points"], 200)}, fallback=False)
         if br["status"] == "reached the end of the range" and br["points"]:
             res = sys.newton(br["points"][-1]["X"], Om, o["tolerance"], o["max_iterations"])

@@ -20,13 +20,13 @@ def _light(torque: str = "75 N*m"):
 
 
 @pytest.fixture(scope="module")
-def branches():
+def run_up():
     m = _light()
-    return m, gf.continuation(m, speed=(300.0, 345.0)), gf.continuation(m, speed=(345.0, 300.0))
+    return m, gf.continuation(m, speed=(310.0, 340.0))
 
 
-def test_dataset_contract(branches) -> None:
-    m, up, _ = branches
+def test_dataset_contract(run_up) -> None:
+    m, up = run_up
     assert up.sizes["point"] > 10 and up.sizes["mesh"] == 1
     assert up.speed.dims == ("point",) and up.speed.attrs["units"] == "rad/s"
     for v in ("sf_te", "sf_te_total", "dte_max", "dte_min", "separation_fraction"):
@@ -37,12 +37,23 @@ def test_dataset_contract(branches) -> None:
     assert (up.dte_max >= up.dte_min).all() and ((up.separation_fraction >= 0) & (up.separation_fraction <= 1)).all()
     assert up.attrs["solver"] == "hbm" and up.attrs["model_hash"] == m.content_hash
     assert up.attrs["direction"] == "up" and up.attrs["status"] == "reached the end of the range"
-    assert up.speed.values[0] == pytest.approx(300.0) and up.speed.values[-1] == pytest.approx(345.0)
+    assert up.speed.values[0] == pytest.approx(310.0) and up.speed.values[-1] == pytest.approx(340.0)
     assert up.converged.all()
 
 
-def test_jump_with_two_folds_and_hysteresis(branches) -> None:
-    _, up, down = branches
+def test_run_up_folds(run_up) -> None:
+    _, up = run_up
+    folds = np.sort(up.speed.values[up.bifurcation.values == "fold"])
+    assert folds.size == 2 and 310 < folds[0] < 325 and 325 < folds[1] < 335
+    i0, i1 = np.sort(np.nonzero(up.bifurcation.values == "fold")[0])
+    assert not up.stable.values[i0 + 1:i1].any() and up.stable.values[:i0].all() and up.stable.values[i1 + 1:].all()
+
+
+@pytest.mark.slow
+def test_jump_with_two_folds_and_hysteresis(run_up) -> None:
+    # the run-down starts on the separating orbit at 345 rad/s, reached by a run-up from lower speed
+    m, up = run_up
+    down = gf.continuation(m, speed=(345.0, 300.0))
     for br in (up, down):
         folds = np.sort(br.speed.values[br.bifurcation.values == "fold"])
         assert folds.size == 2
@@ -54,11 +65,13 @@ def test_jump_with_two_folds_and_hysteresis(branches) -> None:
     fu = np.sort(up.speed.values[up.bifurcation.values == "fold"])
     fd = np.sort(down.speed.values[down.bifurcation.values == "fold"])
     np.testing.assert_allclose(fu, fd, atol=0.1)
-    # outside the band one orbit: the two directions agree
-    for s in (300.0, 345.0):
-        a = up.sf_te.values[np.argmin(np.abs(up.speed.values - s)), 0]
-        b = down.sf_te.values[np.argmin(np.abs(down.speed.values - s)), 0]
-        assert a == pytest.approx(b, rel=1e-6)
+    # outside the band one orbit: the two directions agree (the run-up ends there exactly, the
+    # run-down passes by: interpolated between its neighbouring points, monotone there)
+    for s, a in ((310.0, up.sf_te.values[0, 0]), (340.0, up.sf_te.values[-1, 0])):
+        near = np.nonzero(np.abs(down.speed.values - s) < 4)[0]
+        o = np.argsort(down.speed.values[near])
+        b = np.interp(s, down.speed.values[near][o], down.sf_te.values[near, 0][o])
+        assert a == pytest.approx(b, rel=5e-3)
     # teeth apart on both stable branches at 5 % torque, more on the upper one
     assert up.separation_fraction.values[0, 0] > 0.1 and up.separation_fraction.values[-1, 0] > 0.5
 
