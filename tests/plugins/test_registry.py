@@ -231,3 +231,20 @@ def test_param_validation_kinds():
         with pytest.raises(gf.InputError) as info:
             p.validate(v, "x.y")
         assert info.value.path.startswith("x.y")
+
+
+def test_get_imports_only_the_named_plugin():
+    """Loading a catalog model imports the plugins it names, not every installed package
+    (the example waviness package provides a solver and a deviation the model does not use)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, gearframe as gf\n"
+            "gf.load('single_stage_spur')\n"
+            "assert 'gearframe_waviness' not in sys.modules, 'an unused plugin package was imported'\n"
+            "assert 'flank_waviness' in gf.plugins.available('deviations')\n"
+            "assert 'gearframe_waviness' in sys.modules\n"
+            "print('ok')\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok"
