@@ -32,17 +32,17 @@ def _modes(system) -> Modes:
     ms = mean_system(system)
     K = ms.stiffness
     M = system.mass
-    r = rigid_rotation(system)
-    if np.linalg.norm(K @ r) <= 1e-9 * np.linalg.norm(K) * np.linalg.norm(r):
-        # deflate the kinematic rigid-body mode exactly: eigen-solve on its M-orthogonal complement
-        r = r / np.sqrt(r @ M @ r)
-        Q, _ = np.linalg.qr(np.column_stack([M @ r, np.eye(M.shape[0])]))
-        Q = Q[:, 1:]
+    U = rigid_modes(system, ms)
+    if U.shape[1]:
+        # deflate the rigid-body modes exactly: eigen-solve on their M-orthogonal complement
+        f = U.shape[1]
+        Q, _ = np.linalg.qr(np.column_stack([M @ U, np.eye(M.shape[0])]))
+        Q = Q[:, f:]
         w2, y = scipy.linalg.eigh(Q.T @ K @ Q, Q.T @ M @ Q)
-        w2 = np.concatenate([[0.0], w2])
-        phi = np.column_stack([r, Q @ y])
+        w2 = np.concatenate([np.zeros(f), w2])
+        phi = np.column_stack([U, Q @ y])
         rigid = np.zeros(w2.size, dtype=bool)
-        rigid[0] = True
+        rigid[:f] = True
     else:
         w2, phi = scipy.linalg.eigh(K, M)
         rigid = np.zeros(w2.size, dtype=bool)
@@ -53,6 +53,32 @@ def _modes(system) -> Modes:
         rho = (ms.mean_stiffness[:, None] * proj**2 / np.where(strain > 0, strain, np.inf)).T
     rho[rigid] = 0.0
     return Modes(freq, phi, np.clip(rho, 0.0, 1.0), rigid)
+
+
+def rigid_modes(system, ms) -> np.ndarray:
+    """(n, f) mass-normalised, M-orthogonal rigid-body modes of the free time-averaged structure:
+    the train's rigid rotation first (when the structure leaves it free), then every other
+    free motion (no axial support, free torsion, …) of :mod:`gearframe.system.supports`."""
+    from .supports import free_motions
+
+    K, M = ms.stiffness, system.mass
+    terms = [(float(k), v) for k, v in zip(ms.mean_stiffness, ms.mesh_vectors)]
+    cols = [fm.shape for fm in free_motions(system, held=False, mesh_terms=terms)]
+    r = rigid_rotation(system)
+    if cols and np.any(r):  # the kinematic rotation (eq. 1) first, when it is one of them
+        A = np.column_stack(cols)
+        coef, *_ = np.linalg.lstsq(A, r, rcond=None)
+        if np.linalg.norm(A @ coef - r) <= 1e-6 * np.linalg.norm(r):
+            cols.insert(0, r)
+    basis: list[np.ndarray] = []
+    for c in cols:  # modified Gram-Schmidt in the M inner product; drop dependent ones
+        v = c.astype(float).copy()
+        for b in basis:
+            v -= (b @ M @ v) * b
+        nv = float(np.sqrt(max(v @ M @ v, 0.0)))
+        if nv > 1e-6 * float(np.sqrt(max(c @ M @ c, 1e-300))):
+            basis.append(v / nv)
+    return np.column_stack(basis) if basis else np.zeros((system.n, 0))
 
 
 def rigid_rotation(system) -> np.ndarray:

@@ -13,6 +13,10 @@ import numpy as np
 from ..errors import InputError
 
 
+#: stiffness of a held pair dof in the isolated-pair problem, relative to its largest support term
+HELD_STIFFNESS_FACTOR = 1e8
+
+
 def free_dofs(n: int, grounded: list[int]) -> np.ndarray:
     mask = np.ones(n, dtype=bool)
     mask[grounded] = False
@@ -26,19 +30,48 @@ def static_load(system) -> np.ndarray:
     return F
 
 
+def _restrained(system, stiffness: np.ndarray, load: np.ndarray) -> np.ndarray:
+    """``stiffness`` with its free rigid-body motions (load side held) given a stiffness of their
+    own, so that the static problems stay solvable when only a modal analysis is wanted (free
+    motions are refused by the static and dynamic analyses up front, see
+    :func:`gearframe.system.supports.require_restrained`). The solution is unchanged: the
+    load does no work on those motions, which is checked here."""
+    from .supports import describe, free_motions
+
+    motions = free_motions(system, held=True)
+    if not motions:
+        return stiffness
+    U = np.column_stack([fm.shape for fm in motions])
+    free = free_dofs(system.n, system.grounded)
+    work = np.abs(U[free].T @ load[free])
+    scale = np.linalg.norm(load[free]) + 1e-300
+    if np.any(work > 1e-9 * scale):
+        j = int(np.argmax(work))
+        msg, field = describe(system, [motions[j]])
+        raise InputError(f"the load (torque and mesh forces) drives a free rigid-body motion: {msg}",
+                         f"{system.model.source}: {field}")
+    alpha = float(np.abs(np.diag(stiffness)).max())
+    Uq, _ = np.linalg.qr(U)
+    K = stiffness + alpha * (Uq @ Uq.T)
+    return K
+
+
 def static_solution(system, stiffness: np.ndarray) -> np.ndarray:
     """Solve K X̄o = Fo with the load side held; returns X̄o (n,) [m, rad]."""
     free = free_dofs(system.n, system.grounded)
     F = static_load(system)
-    Kff = stiffness[np.ix_(free, free)]
+    Kff = _restrained(system, stiffness, F)[np.ix_(free, free)]
     try:
         x = np.linalg.solve(Kff, F[free])
     except np.linalg.LinAlgError:
-        raise InputError("the time-averaged system is singular: check bearings (every shaft needs radial "
-                         "and axial support) and that every shaft is connected", system.model.source) from None
-    if not np.all(np.isfinite(x)) or np.linalg.cond(Kff) > 1e16:
-        raise InputError("the time-averaged system is singular or ill-conditioned: every shaft needs radial, "
-                         "axial (kzz) and tilt restraint from its bearings", system.model.source)
+        x = np.full(free.size, np.nan)
+    resid = np.linalg.norm(Kff @ x - F[free]) if np.all(np.isfinite(x)) else np.inf
+    if not resid <= 1e-6 * (np.linalg.norm(F[free]) + 1e-300):
+        from .supports import require_restrained
+
+        require_restrained(system, "the static analysis")  # names the shaft and the free direction
+        raise InputError("the time-averaged system is singular: a mesh stiffness or a support is zero",
+                         system.model.source)
     X = np.zeros(system.n)
     X[free] = x
     return X
@@ -52,11 +85,28 @@ def condensed_support(system, stiffness: np.ndarray, dofs: np.ndarray, load: np.
     forces through the condensed structure.
     """
     free = free_dofs(system.n, system.grounded)
+    stiffness = _restrained(system, stiffness, load)
     inner = np.setdiff1d(free, dofs)
     Kbb = stiffness[np.ix_(dofs, dofs)]
     Kbi = stiffness[np.ix_(dofs, inner)]
     Kii = stiffness[np.ix_(inner, inner)]
-    sol = np.linalg.solve(Kii, np.column_stack([Kbi.T, load[inner]]))
+    try:
+        sol = np.linalg.solve(Kii, np.column_stack([Kbi.T, load[inner]]))
+    except np.linalg.LinAlgError:
+        from .supports import require_restrained
+
+        require_restrained(system, "the quasi-static analysis")
+        raise InputError("the supports of a mesh are singular: a support or a coupling stiffness is zero",
+                         system.model.source) from None
     Kc = Kbb - Kbi @ sol[:, :-1]
     Fc = load[dofs] - Kbi @ sol[:, -1]
+    # a held (grounded) dof that belongs to the pair itself, e.g. the load side held at the
+    # gear's own node when the terminal shaft ends at its gear, stays held in the pair problem
+    held = np.flatnonzero(np.isin(dofs, system.grounded))
+    if held.size:
+        scale = max(float(np.abs(np.diag(Kc)).max()), 1.0)
+        Kc[held, :] = 0.0
+        Kc[:, held] = 0.0
+        Kc[held, held] = HELD_STIFFNESS_FACTOR * scale
+        Fc[held] = 0.0
     return 0.5 * (Kc + Kc.T), Fc
