@@ -9,11 +9,13 @@ import xarray as xr
 
 from .analysis.run import run
 from .model import Model, load
+from .model.options import check_modal, check_quasi_static
 from .results.descriptions import describe
 from .system.assemble import assemble
 from .system.excitation import compute_excitations
 from .system.mean import mean_system
 from .system.modal import modes
+from .system.supports import require_restrained
 from .units import unit_attrs
 
 __all__ = ["mesh_report", "modal", "quasi_static", "run", "provenance"]
@@ -76,8 +78,9 @@ def mesh_report(model) -> xr.Dataset:
 def modal(model, n_modes: int | None = None) -> xr.Dataset:
     """Modes of the time-averaged system: natural_frequency, strain_energy_fraction, shape, rigid_body."""
     model = load(model)
+    check_modal(model, n_modes)
     system = assemble(model)
-    md = modes(system)
+    md = modes(system, None if n_modes is None else int(n_modes))
     m = md.frequency.size if n_modes is None else min(int(n_modes), md.frequency.size)
     if m < 1:
         from .errors import InputError
@@ -100,7 +103,9 @@ def modal(model, n_modes: int | None = None) -> xr.Dataset:
 def quasi_static(model, samples: int | None = None) -> xr.Dataset:
     """Excitations and TE under load over the base period (dims ``mesh``, ``angle``)."""
     model = load(model)
+    check_quasi_static(model, samples)
     system = assemble(model)
+    require_restrained(system, "the quasi-static analysis")
     exc = compute_excitations(system, samples)
     ms = mean_system(system, samples)
 

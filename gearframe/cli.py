@@ -29,15 +29,12 @@ def parse_speeds(text: str) -> Any:
     """``START:STOP:NUM`` (rad/s), ``A,B,C`` or one value; units allowed (``100 rpm``)."""
     import numpy as np
 
-    from .units import parse_quantity
+    from .units import parse_speed
 
     path = "--speed"
 
-    def one(p: str) -> float:
-        try:  # a bare number means rad/s
-            return parse_quantity(float(p), "rad/s", path)
-        except ValueError:
-            return parse_quantity(p, "rad/s", path)
+    def one(p: str) -> float:  # a bare number means rad/s; Hz and 1/s are refused as ambiguous
+        return parse_speed(p, path)
 
     try:
         if ":" in text:

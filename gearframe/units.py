@@ -143,3 +143,111 @@ def dequantify(ds):
     import pint_xarray  # noqa: F401
 
     return ds.pint.dequantify()
+
+
+# --- rotational speeds: never confused with frequencies ------------------------------------
+
+#: units a rotational speed may be given in (a bare number means rad/s)
+SPEED_UNITS = "rad/s, rpm, rev/s (or rps, turn/min) or deg/s"
+_REV = re.compile(r"(?<![\w])rev(?![\w])")
+
+
+def _speed_quantity(q: Any, value: Any, path: str) -> float:
+    """SI magnitude [rad/s] of a pint speed quantity whose unit names an angle per time."""
+    try:
+        root = q.to_root_units()
+    except Exception:
+        raise InputError(f"cannot read {value!r} as a rotational speed; use {SPEED_UNITS}", path) from None
+    if q.dimensionality != ureg.Unit("rad/s").dimensionality:
+        raise InputError(f"{value!r} has dimension {q.dimensionality}, expected a rotational speed "
+                         f"({SPEED_UNITS})", path)
+    if dict(root.units._units).get("radian", 0) != 1:
+        raise InputError(
+            f"{value!r} is ambiguous as a rotational speed: Hz and 1/s are frequencies, not angles per "
+            f"time (pint would read 50 Hz as 50 rad/s); give the speed in {SPEED_UNITS}", path)
+    try:
+        out = np.asarray(q.to("rad/s").magnitude, dtype=float)
+    except Exception as exc:
+        raise InputError(f"cannot convert {value!r} to rad/s: {exc}", path) from None
+    if out.ndim:
+        if out.size != 1:
+            raise InputError(f"expected one speed, got {out.size} values", path)
+        out = out.reshape(())
+    out = float(out)
+    if not np.isfinite(out):
+        raise InputError(f"speed {value!r} is not a finite number", path)
+    return out
+
+
+def parse_speed(value: Any, path: str = "speed") -> float:
+    """One rotational speed [rad/s] from a number (rad/s), a string or a pint quantity.
+
+    Angle-per-time units only (``SPEED_UNITS``); a bare ``Hz`` or ``1/s`` is refused
+    because it does not say whether revolutions or radians are meant.
+    """
+    if isinstance(value, bool):
+        raise InputError("expected a rotational speed, got a boolean", path)
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        try:
+            out = float(value)
+        except OverflowError:
+            raise InputError(f"speed {value!r} is too large", path) from None
+        if not np.isfinite(out):
+            raise InputError(f"speed {value!r} is not a finite number", path)
+        return out
+    if isinstance(value, pint.Quantity):
+        return _speed_quantity(value, value, path)
+    if isinstance(value, str):
+        text = value.strip()
+        if len(text) > _MAX_QUANTITY_CHARS:
+            raise InputError(f"quantity string too long ({len(text)} characters)", path)
+        try:
+            num = float(text)  # a bare number, also 'nan', 'inf', '1e400'
+        except ValueError:
+            num = None
+        if num is not None:
+            if not np.isfinite(num):
+                raise InputError(f"speed {value!r} is not a finite number (give e.g. '300 rad/s')", path)
+            return num
+        try:
+            q = ureg.Quantity(_float_literals(_REV.sub("revolution", text)))
+        except Exception:
+            raise InputError(f"cannot parse {value!r} as a rotational speed; expected e.g. '3000 rpm' "
+                             f"({SPEED_UNITS})", path) from None
+        if not isinstance(q, pint.Quantity):  # pragma: no cover - pint returns a Quantity
+            return parse_speed(float(q), path)
+        if q.dimensionless and not dict(q.units._units):
+            return parse_speed(float(q.magnitude), path)
+        return _speed_quantity(q, value, path)
+    raise InputError(f"expected a rotational speed (a number in rad/s, a string such as '3000 rpm' or a "
+                     f"pint quantity), got {type(value).__name__}", path)
+
+
+def speed_array(value: Any, path: str = "speed") -> np.ndarray:
+    """A 1-D array of rotational speeds [rad/s]: a scalar, a list or 1-D array (numbers, strings or
+    quantities) or a pint quantity array. Same unit rule as :func:`parse_speed`."""
+    if isinstance(value, pint.Quantity):
+        mag = np.asarray(value.magnitude)
+        if mag.ndim > 1:
+            raise InputError(f"speed must be a scalar or a 1-D array, got shape {mag.shape}", path)
+        unit_q = ureg.Quantity(1.0, value.units)
+        _speed_quantity(unit_q, value, path)  # unit check
+        try:
+            out = np.atleast_1d(np.asarray(value.to("rad/s").magnitude, dtype=float))
+        except (TypeError, ValueError):
+            raise InputError("speed magnitudes must be numbers", path) from None
+    elif isinstance(value, (str, bytes)) or np.ndim(value) == 0:
+        if isinstance(value, bytes):
+            raise InputError("expected a rotational speed, got bytes", path)
+        out = np.array([parse_speed(value, path)])
+    else:
+        try:
+            arr = np.asarray(value, dtype=object)
+        except Exception:
+            raise InputError("speed must be a scalar or a 1-D array", path) from None
+        if arr.ndim != 1:
+            raise InputError(f"speed must be a scalar or a 1-D array, got shape {arr.shape}", path)
+        out = np.array([parse_speed(v, f"{path}[{i}]") for i, v in enumerate(arr)], dtype=float)
+    if not np.all(np.isfinite(out)):
+        raise InputError("speeds must be finite numbers", path)
+    return out

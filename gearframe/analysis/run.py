@@ -43,6 +43,9 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     to the solver.
     """
     model = load(model)
+    from ..model.options import check_run
+
+    check_run(model, speed, solver, progress, **opts)  # every keyword: type, range, choices
     speeds = speeds_array(speed, model)
     ro = split_options(model, solver, opts)
     slv = ro.solver_instance()

@@ -94,6 +94,11 @@ def sweep(model, speed=None, over: Mapping[str, Sequence[Any]] | None = None, so
         ``ds.pint.quantify()`` works. Attrs add ``model_hash`` (base model),
         ``sweep_over`` and ``sweep_definition`` (JSON).
     """
+    from ..model import load
+    from ..model.options import check_sweep
+
+    model = load(model)
+    check_sweep(model, speed, over, solver, store, speed_chunk, scheduler, compute, progress, **opts)
     plan = make_plan(model, speed, over, solver, speed_chunk, opts)
     if store is None:
         ds = lazy_dataset(plan)

@@ -136,6 +136,9 @@ def make_plan(model, speed, over, solver, speed_chunk, opts) -> Plan:
     model = load(model)
     speeds = speeds_array(speed, model)
     axes = parse_over(over)
+    from ..model.options import check_sweep_axes
+
+    check_sweep_axes(model, axes)  # fields that change the angle/order grid are refused, named
     name = solver or model.spec.solver.name
     _solvers.get(name)  # unknown solver: InputError now, not in a task
     if speed_chunk is not None and (not isinstance(speed_chunk, (int, np.integer)) or speed_chunk < 1):

@@ -6,7 +6,7 @@ from typing import Annotated, Any
 
 from pydantic import BeforeValidator, WithJsonSchema
 
-from ..units import parse_quantity
+from ..units import SPEED_UNITS, parse_quantity, parse_speed
 
 
 def _quantity(unit: str | None, minimum: float | None = None, strictly_positive: bool = False):
@@ -41,4 +41,7 @@ TiltStiffness = quantity("N*m/rad", minimum=0.0)
 Damping = quantity("N*s/m", minimum=0.0)
 TiltDamping = quantity("N*m*s/rad", minimum=0.0)
 Torque = quantity("N*m")
-AngularSpeed = quantity("rad/s")
+AngularSpeed = Annotated[float, BeforeValidator(lambda v: parse_speed(v, "")), WithJsonSchema(
+    {"anyOf": [{"type": "string", "examples": ["3000 rpm"]}, {"type": "number"}],
+     "description": f"rotational speed in {SPEED_UNITS} (a bare number is rad/s; Hz and 1/s are refused as "
+                    "ambiguous)"})]

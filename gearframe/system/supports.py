@@ -121,7 +121,7 @@ def support_terms(system) -> list[tuple[np.ndarray, np.ndarray]]:
 
 def nominal_mesh_terms(system) -> list[tuple[float, np.ndarray]]:
     """(k, V) per mesh from the geometry alone (all potentially active cells, a few positions)."""
-    from ..analysis.excitation import _mesh_cells
+    from .excitation import _mesh_cells
 
     out = []
     for me in system.meshes:
