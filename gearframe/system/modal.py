@@ -61,7 +61,7 @@ def rigid_modes(system, ms) -> np.ndarray:
     free motion (no axial support, free torsion, …) of :mod:`gearframe.system.supports`."""
     from .supports import free_motions
 
-    K, M = ms.stiffness, system.mass
+    M = system.mass
     terms = [(float(k), v) for k, v in zip(ms.mean_stiffness, ms.mesh_vectors)]
     cols = [fm.shape for fm in free_motions(system, held=False, mesh_terms=terms)]
     r = rigid_rotation(system)

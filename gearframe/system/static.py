@@ -12,7 +12,6 @@ import numpy as np
 
 from ..errors import InputError
 
-
 #: stiffness of a held pair dof in the isolated-pair problem, relative to its largest support term
 HELD_STIFFNESS_FACTOR = 1e8
 
