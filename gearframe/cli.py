@@ -62,7 +62,17 @@ def parse_speeds(text: str) -> Any:
 def _cmd_validate(a: argparse.Namespace) -> int:
     from .model import load
 
+    from .system.assemble import assemble
+    from .system.supports import describe, free_motions, require_restrained
+
     m = load(a.file)
+    system = assemble(m)  # what the analyses assemble (element plugins, placement, gear bodies)
+    if a.allow_free:
+        motions = free_motions(system, held=True)
+        if motions:
+            print(f"note: {describe(system, motions)[0]}; only modal analysis can run")
+    else:
+        require_restrained(system, "the static and dynamic analyses (run, sweep, quasi-static)")
     print(f"ok: {a.file} is a valid gearframe/1 model {m.name!r} (hash {m.content_hash})")
     return 0
 
@@ -209,6 +219,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("validate", help="validate a model file")
     s.add_argument("file", help=FILE_HELP)
+    s.add_argument("--allow-free", action="store_true",
+                   help="accept free rigid-body motions (a model for modal analysis only)")
     s.set_defaults(func=_cmd_validate)
 
     s = sub.add_parser("schema", help="print the JSON Schema of model files")

@@ -33,6 +33,7 @@ class Model:
     spec: ModelSpec
     raw: dict[str, Any]
     source: str = "<dict>"
+    base_dir: str | None = None  # folder of the model file: relative file references resolve here
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
@@ -43,6 +44,14 @@ class Model:
     def content_hash(self) -> str:
         if "hash" not in self._cache:
             data = self.spec.model_dump(mode="json", by_alias=True)
+            # fields added after the first release hash only when set, so that existing hashes
+            # (sweep stores, provenance) stay valid
+            for table, defaults in (("gears", {"min_tip_thickness": None, "allow_undercut": False}),
+                                    ("meshes", {"allow_interference": False})):
+                for row in data.get(table, []):
+                    for k, v in defaults.items():
+                        if k in row and row[k] == v:
+                            del row[k]
             for i, m in enumerate(self.spec.meshes):
                 data["meshes"][i]["stiffness"] = {"model": m.stiffness.model, **_jsonable(m.stiffness.params)}
                 data["meshes"][i]["deviations"] = [
@@ -57,7 +66,7 @@ class Model:
         raw = copy.deepcopy(self.raw)
         for path, value in changes.items():
             set_field(raw, path, value, self.source)
-        return load(raw, source=self.source)
+        return load(raw, source=self.source, base_dir=self.base_dir)
 
     def __repr__(self) -> str:
         s = self.spec
@@ -114,7 +123,10 @@ def _explain(err: Mapping[str, Any]) -> str:
 
 def _read(path_or_dict: str | os.PathLike | Mapping[str, Any]) -> tuple[dict[str, Any], str]:
     if isinstance(path_or_dict, Mapping):
-        return copy.deepcopy(dict(path_or_dict)), "<dict>"
+        try:
+            return copy.deepcopy(dict(path_or_dict)), "<dict>"
+        except Exception as exc:  # a mapping that cannot be copied is still user input
+            raise InputError(f"cannot read the model mapping: {exc}", "<dict>") from None
     if not isinstance(path_or_dict, (str, os.PathLike)):
         raise InputError(
             f"expected a model file path or a mapping, got {type(path_or_dict).__name__}", "<input>")
@@ -135,13 +147,21 @@ def _read(path_or_dict: str | os.PathLike | Mapping[str, Any]) -> tuple[dict[str
     return data, src
 
 
-def load(path_or_dict: str | os.PathLike | Mapping[str, Any] | Model, source: str | None = None) -> Model:
-    """Parse and validate a model file or mapping; every user error is an :class:`InputError`."""
+def load(path_or_dict: str | os.PathLike | Mapping[str, Any] | Model, source: str | None = None,
+         base_dir: str | os.PathLike | None = None) -> Model:
+    """Parse and validate a model file or mapping; every user error is an :class:`InputError`.
+
+    Relative file references (a flank topography's ``file``) resolve against the model
+    file's folder, or ``base_dir`` (default for a mapping: the working directory).
+    """
     if isinstance(path_or_dict, Model):
         return path_or_dict
     if isinstance(path_or_dict, str) and "\n" not in path_or_dict and path_or_dict in catalog_names():
         path_or_dict = catalog_path(path_or_dict)
     raw, src = _read(path_or_dict)
+    if base_dir is None and isinstance(path_or_dict, (str, os.PathLike)):
+        base_dir = Path(path_or_dict).resolve().parent
+    base_dir = str(base_dir) if base_dir is not None else None
     src = source or src
     if "schema" not in raw:
         raise InputError(f"missing field 'schema' (expected schema = {SCHEMA_VERSION!r})", f"{src}: schema")
@@ -165,9 +185,12 @@ def load(path_or_dict: str | os.PathLike | Mapping[str, Any] | Model, source: st
         raise InputError(str(exc), src) from None
     try:
         check_references(spec)
+        from .checks import check_model
+
+        check_model(spec, base_dir)
     except InputError as exc:
         raise exc.at(src) from None
-    return Model(spec=spec, raw=raw, source=src)
+    return Model(spec=spec, raw=raw, source=src, base_dir=base_dir)
 
 
 def check_references(spec: ModelSpec) -> None:

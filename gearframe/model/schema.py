@@ -149,6 +149,8 @@ class Gear(NodeRef):
     diametral_inertia: Inertia | None = None
     base_diameter: PositiveLength | None = None
     pitch_diameter: PositiveLength | None = None
+    min_tip_thickness: Length | None = None  # normal tip thickness floor (default 0.2 m_n)
+    allow_undercut: bool = False  # an undercut root is intended (not refused)
 
     @model_validator(mode="after")
     def _geometry(self) -> Gear:
@@ -202,6 +204,7 @@ class Mesh(Strict):
     stiffness: PluginConfig = Field(default_factory=lambda: PluginConfig(model="iso6336"))
     cells: int = Field(default=20, ge=1, le=2000)
     deviations: list[PluginConfig] = Field(default_factory=list)
+    allow_interference: bool = False  # accept a path of contact shortened by a mating form circle
 
 
 class SpeedRange(Strict):

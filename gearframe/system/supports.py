@@ -51,7 +51,8 @@ class FreeMotion:
             sh, d, _ = main[0]
             return f"shaft {sh!r} is free in {DIRECTIONS[d]} (nothing restrains it; add {_HINT[d]})"
         what = ", ".join(f"{DIRECTIONS[d]} of shaft {sh!r}" for sh, d, _ in main[:4])
-        return f"a combined rigid-body motion is free ({what}); nothing restrains it"
+        hints = sorted({_HINT[d] for _, d, _ in main[:4]})
+        return f"a combined rigid-body motion is free ({what}); nothing restrains it (add {' or '.join(hints)})"
 
     @property
     def shaft(self) -> str:
@@ -198,6 +199,12 @@ def describe(system, motions: list[FreeMotion]) -> tuple[str, str]:
     fm = motions[0]
     names = [s.name for s in spec.shafts]
     i = names.index(fm.shaft) if fm.shaft in names else 0
+    supported = {b.shaft for b in spec.bearings} | {e.shaft for e in spec.elements}
+    bare = [n for n in names if n not in supported]
+    if bare:
+        return (f"shaft {bare[0]!r} has no bearing: it is free in translation and tilt (every shaft needs "
+                "[[bearings]] that restrain x, y, z and its tilts)"), ("bearings" if not spec.bearings
+                                                                       else f"shafts[{names.index(bare[0])}]")
     more = f" (and {len(motions) - 1} more free motion{'s' if len(motions) > 2 else ''})" if len(motions) > 1 else ""
     return fm.describe() + more, f"shafts[{i}]"
 
@@ -209,5 +216,5 @@ def require_restrained(system, analysis: str = "this analysis") -> None:
         msg, field = describe(system, motions)
         src = system.model.source
         raise InputError(f"{msg}; {analysis} needs every rigid-body motion restrained "
-                         "(gf.modal / `gearframe modes` accept it and report a rigid-body mode at 0 Hz)",
+                         "(modal analysis accepts free motions and reports them as rigid-body modes at 0 Hz)",
                          f"{src}: {field}")
