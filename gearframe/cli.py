@@ -61,7 +61,6 @@ def parse_speeds(text: str) -> Any:
 
 def _cmd_validate(a: argparse.Namespace) -> int:
     from .model import load
-
     from .system.assemble import assemble
     from .system.supports import describe, free_motions, require_restrained
 
