@@ -23,19 +23,39 @@ class Modes:
     rigid_body: np.ndarray  # (m,) bool
 
 
-def modes(system) -> Modes:
-    """All modes of the time-averaged system (dense; n is at most a few hundred), once per system."""
-    return system.memo("modes", lambda: _modes(system))
+#: above this many dofs, modes come from a sparse shift-invert eigensolver (lowest modes only)
+DENSE_LIMIT = 1500
+#: lowest elastic modes computed on the sparse path when no count is asked for
+SPARSE_MODES = 120
 
 
-def _modes(system) -> Modes:
+def modes(system, count: int | None = None) -> Modes:
+    """Modes of the time-averaged system, rigid-body modes first (frequency 0, ``rigid_body``),
+    once per system.
+
+    Up to :data:`DENSE_LIMIT` dofs every mode (dense ``eigh``); above it the lowest
+    ``count`` elastic modes (default ``max(SPARSE_MODES, 4 × [solver] modes)``) from a sparse
+    shift-invert Lanczos solve (``scipy.sparse.linalg.eigsh``), never an n³ dense step.
+    """
+    if system.n <= DENSE_LIMIT:
+        return system.memo("modes", lambda: _modes(system, None))
+    want = max(count or 0, SPARSE_MODES, 4 * system.model.spec.solver.modes)
+    return system.memo(("modes", want), lambda: _modes(system, want))
+
+
+def _modes(system, want: int | None) -> Modes:
+    n = system.n
     ms = mean_system(system)
     K = ms.stiffness
     M = system.mass
     U = rigid_modes(system, ms)
-    if U.shape[1]:
+    f = U.shape[1]
+    if n > DENSE_LIMIT:
+        w2, phi, K = _sparse_modes(K, M, U, min(n - 2, f + want))  # K: the sparse copy
+        rigid = np.zeros(w2.size, dtype=bool)
+        rigid[:f] = True
+    elif f:
         # deflate the rigid-body modes exactly: eigen-solve on their M-orthogonal complement
-        f = U.shape[1]
         Q, _ = np.linalg.qr(np.column_stack([M @ U, np.eye(M.shape[0])]))
         Q = Q[:, f:]
         w2, y = scipy.linalg.eigh(Q.T @ K @ Q, Q.T @ M @ Q)
@@ -47,12 +67,35 @@ def _modes(system) -> Modes:
         w2, phi = scipy.linalg.eigh(K, M)
         rigid = np.zeros(w2.size, dtype=bool)
     freq = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
-    strain = np.einsum("ij,ik,kj->j", phi, K, phi)
+    strain = np.sum(phi * (K @ phi), axis=0)  # φ_jᵀ K φ_j without an n³ einsum
     proj = ms.mesh_vectors @ phi  # (S, m)
     with np.errstate(invalid="ignore", divide="ignore"):
         rho = (ms.mean_stiffness[:, None] * proj**2 / np.where(strain > 0, strain, np.inf)).T
     rho[rigid] = 0.0
     return Modes(freq, phi, np.clip(rho, 0.0, 1.0), rigid)
+
+
+def _sparse_modes(K: np.ndarray, M: np.ndarray, U: np.ndarray, k: int):
+    """The k lowest modes of (K, M) by shift-invert Lanczos about a small negative shift (K may be
+    singular); the first ``U.shape[1]`` (rigid) are replaced by the exact rigid modes U and the
+    elastic ones made M-orthogonal to them. Returns (ω², Φ, K as a sparse matrix)."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    Ks, Ms = sp.csc_matrix(K), sp.csc_matrix(M)
+    f = U.shape[1]
+    scale = float(Ks.diagonal().sum() / max(Ms.diagonal().sum(), 1e-300))
+    sigma = -1e-6 * scale
+    w2, phi = spla.eigsh(Ks, k=k, M=Ms, sigma=sigma, which="LM", tol=1e-10)
+    order = np.argsort(w2)
+    w2, phi = w2[order], phi[:, order]
+    if f:
+        el = phi[:, f:]
+        el = el - U @ (U.T @ (Ms @ el))
+        el = el / np.sqrt(np.maximum(np.einsum("ij,ij->j", el, Ms @ el), 1e-300))
+        phi = np.column_stack([U, el])
+        w2 = np.concatenate([np.zeros(f), w2[f:]])
+    return w2, phi, Ks
 
 
 def rigid_modes(system, ms) -> np.ndarray:

@@ -16,6 +16,49 @@ from ..errors import InputError
 HELD_STIFFNESS_FACTOR = 1e8
 
 
+#: above this many dofs the static solves use a sparse LU (the matrices are banded per shaft)
+SPARSE_LIMIT = 1500
+
+
+def _solve(A, B: np.ndarray) -> np.ndarray:
+    """A⁻¹ B: a sparse LU when A is a scipy sparse matrix (raises LinAlgError when A is singular)."""
+    import scipy.sparse as sp
+
+    if sp.issparse(A):
+        import scipy.sparse.linalg as spla
+
+        try:
+            lu = spla.splu(sp.csc_matrix(A))
+        except RuntimeError as exc:  # "Factor is exactly singular"
+            raise np.linalg.LinAlgError(str(exc)) from None
+        return lu.solve(np.asarray(B, dtype=float))
+    return np.linalg.solve(A, B)
+
+
+def _blocks(A: np.ndarray):
+    """A, or a CSR copy of it (one pass) when it is large: the static solves then stay sparse
+    (banded shaft matrices) instead of an n³ dense factorisation."""
+    if A.shape[0] > SPARSE_LIMIT:
+        import scipy.sparse as sp
+
+        S = sp.csr_matrix(A)
+        if S.nnz < 0.05 * A.size:
+            return S
+    return A
+
+
+def _take(A, rows: np.ndarray, cols: np.ndarray):
+    import scipy.sparse as sp
+
+    return A[rows][:, cols] if sp.issparse(A) else A[np.ix_(rows, cols)]
+
+
+def _dense(A) -> np.ndarray:
+    import scipy.sparse as sp
+
+    return A.toarray() if sp.issparse(A) else A
+
+
 def free_dofs(n: int, grounded: list[int]) -> np.ndarray:
     mask = np.ones(n, dtype=bool)
     mask[grounded] = False
@@ -59,9 +102,9 @@ def static_solution(system, stiffness: np.ndarray) -> np.ndarray:
     """Solve K X̄o = Fo with the load side held; returns X̄o (n,) [m, rad]."""
     free = free_dofs(system.n, system.grounded)
     F = static_load(system)
-    Kff = _restrained(system, stiffness, F)[np.ix_(free, free)]
+    Kff = _take(_blocks(_restrained(system, stiffness, F)), free, free)
     try:
-        x = np.linalg.solve(Kff, F[free])
+        x = _solve(Kff, F[free])
     except np.linalg.LinAlgError:
         x = np.full(free.size, np.nan)
     resid = np.linalg.norm(Kff @ x - F[free]) if np.all(np.isfinite(x)) else np.inf
@@ -84,13 +127,13 @@ def condensed_support(system, stiffness: np.ndarray, dofs: np.ndarray, load: np.
     forces through the condensed structure.
     """
     free = free_dofs(system.n, system.grounded)
-    stiffness = _restrained(system, stiffness, load)
+    stiffness = _blocks(_restrained(system, stiffness, load))
     inner = np.setdiff1d(free, dofs)
-    Kbb = stiffness[np.ix_(dofs, dofs)]
-    Kbi = stiffness[np.ix_(dofs, inner)]
-    Kii = stiffness[np.ix_(inner, inner)]
+    Kbb = _dense(_take(stiffness, dofs, dofs))
+    Kbi = _dense(_take(stiffness, dofs, inner))
+    Kii = _take(stiffness, inner, inner)
     try:
-        sol = np.linalg.solve(Kii, np.column_stack([Kbi.T, load[inner]]))
+        sol = _solve(Kii, np.column_stack([Kbi.T, load[inner]]))
     except np.linalg.LinAlgError:
         from .supports import require_restrained
 

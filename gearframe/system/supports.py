@@ -139,9 +139,12 @@ def nominal_mesh_terms(system) -> list[tuple[float, np.ndarray]]:
 
 def free_motions(system, held: bool = True, mesh_terms=None) -> list[FreeMotion]:
     """Free rigid-body motions of the structure (cached for the nominal mesh terms)."""
-    key = ("free_motions", held)
-    if mesh_terms is None and key in system._cache:
-        return system._cache[key]
+    if mesh_terms is None:
+        return system.memo(("free_motions", held), lambda: _free_motions(system, held, None))
+    return _free_motions(system, held, mesh_terms)
+
+
+def _free_motions(system, held: bool, mesh_terms) -> list[FreeMotion]:
     R, labels = rigid_basis(system)
     r = R.shape[1]
     Kr = np.zeros((r, r))
@@ -188,8 +191,6 @@ def free_motions(system, held: bool = True, mesh_terms=None) -> list[FreeMotion]
         parts = [(labels[i][0], labels[i][1], float(share[i])) for i in order if share[i] > 1e-6]
         out.append(FreeMotion(shape, parts))
     out.sort(key=lambda fm: len([p for p in fm.parts if p[2] >= 1e-3]))
-    if mesh_terms is None:
-        system._cache[key] = out
     return out
 
 

@@ -104,3 +104,19 @@ def test_no_bearings_names_the_field():
 def test_held_structure_has_no_free_motion():
     for name in ("single_stage_spur", "single_stage_helical", "type_a_spur", "type_b_helical"):
         assert free_motions(assemble(gf.load(name)), held=True) == []
+
+
+def test_sparse_modal_path_matches_dense(monkeypatch):
+    """The shift-invert Lanczos path (large models) gives the dense path's lowest modes."""
+    import gearframe.system.modal as modal
+    import gearframe.system.static as static
+
+    dense = gf.modal(gf.load(rao(2)), n_modes=15)
+    monkeypatch.setattr(modal, "DENSE_LIMIT", 10)
+    monkeypatch.setattr(static, "SPARSE_LIMIT", 10)
+    sparse = gf.modal(gf.load(rao(2)), n_modes=15)
+    np.testing.assert_array_equal(sparse.rigid_body.values, dense.rigid_body.values)
+    np.testing.assert_allclose(sparse.natural_frequency.values, dense.natural_frequency.values, rtol=1e-8,
+                               atol=1e-9)
+    np.testing.assert_allclose(sparse.strain_energy_fraction.values, dense.strain_energy_fraction.values,
+                               atol=1e-7)
