@@ -24,7 +24,7 @@ class Modes:
 
 
 #: above this many dofs, modes come from a sparse shift-invert eigensolver (lowest modes only)
-DENSE_LIMIT = 1500
+DENSE_LIMIT = 600
 #: lowest elastic modes computed on the sparse path when no count is asked for
 SPARSE_MODES = 120
 

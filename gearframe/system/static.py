@@ -17,7 +17,7 @@ HELD_STIFFNESS_FACTOR = 1e8
 
 
 #: above this many dofs the static solves use a sparse LU (the matrices are banded per shaft)
-SPARSE_LIMIT = 1500
+SPARSE_LIMIT = 600
 
 
 def _solve(A, B: np.ndarray) -> np.ndarray:
