@@ -244,13 +244,18 @@ def check_model(spec, base_dir: str | None = None) -> None:
     """Run every cross-field check (raises InputError with a field path; ``load`` adds the file)."""
     from ..system.kinematics import kinematics
 
+    def guarded(check, where: str, *args):
+        try:
+            return check(*args)
+        except InputError:
+            raise
+        except (ValueError, ArithmeticError) as exc:  # geometry that the formulas cannot even evaluate
+            raise InputError(f"impossible values: {exc}", where) from None
+
     _resolve_files(spec, base_dir)
     _check_supports(spec)
     _check_loops(spec)
-    try:
-        kinematics(spec)
-    except InputError as exc:
-        raise exc from None
-    geos = _check_gears(spec)
-    _check_meshes(spec, geos)
+    guarded(kinematics, "meshes", spec)
+    geos = guarded(_check_gears, "gears", spec)
+    guarded(_check_meshes, "meshes", spec, geos)
     _check_plugins(spec)

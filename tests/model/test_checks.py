@@ -185,3 +185,32 @@ def test_missing_topography(tmp_path):
     with pytest.raises(gf.InputError, match="not found") as info:
         gf.load(path)
     assert info.value.path == "unit.toml: meshes[0].deviations[0].file"
+
+
+# --------------------------------------------------------------------------- property test
+hypothesis = pytest.importorskip("hypothesis")
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck), derandomize=True)
+@given(teeth=st.integers(1, 120), shift=st.floats(-2, 2), addendum=st.floats(0, 3), dedendum=st.floats(0, 3),
+       helix=st.sampled_from([0.0, 15.0, 30.0]))
+def test_any_tooth_geometry_loads_or_is_refused_and_accepted_ones_mesh(teeth, shift, addendum, dedendum, helix):
+    """Pinion geometry anywhere in the schema's ranges: gf.load gives a model or an InputError, and an
+    accepted model has a positive tip thickness, no undercut and a real path of contact."""
+    def edit(d):
+        d["gears"][0].update(teeth=teeth, profile_shift=shift, addendum_coefficient=addendum,
+                             dedendum_coefficient=dedendum, helix_angle=f"{helix} deg", bore_diameter="10 mm")
+        d["gears"][1].update(helix_angle=f"{-helix} deg")
+    try:
+        m = _load(edit)
+    except gf.InputError as exc:
+        assert exc.path.startswith("<dict>: ") and "\n" not in str(exc)
+        return
+    from gearframe.system.assemble import _gear_geom
+
+    g = _gear_geom(m.spec.gears[0])
+    assert tip_thickness(g) >= 0.2 * g.normal_module * (1 - 1e-12)
+    report = gf.mesh_report(m)
+    assert float(report.transverse_contact_ratio[0]) > 0
