@@ -110,16 +110,14 @@ def _check_gears(spec) -> dict[str, Any]:
     return geos
 
 
-def _check_meshes(spec, geos: dict[str, Any]) -> None:
+def _check_meshes(spec, geos: dict[str, Any]) -> dict[str, Any]:
     from ..geometry.involute import circle_pair, pair_geometry
 
     gears = {g.name: g for g in spec.gears}
+    pairs: dict[str, Any] = {}
     for i, m in enumerate(spec.meshes):
         p = f"meshes[{i}]"
         gp, gg = gears[m.pinion], gears[m.gear]
-        if m.stiffness.model == "constant" and not (m.stiffness.params.get("value") or 0.0) > 0:
-            raise InputError("a constant mesh stiffness of 0 N/m couples nothing: the mesh would carry no load",
-                             f"{p}.stiffness.value")
         g1, g2 = geos.get(gp.name), geos.get(gg.name)
         if g1 is not None and g2 is not None:
             try:
@@ -160,6 +158,8 @@ def _check_meshes(spec, geos: dict[str, Any]) -> None:
                     f"centre distance {m.center_distance * 1e3:.6g} mm does not match the gears' circles "
                     f"({pair.center_distance * 1e3:.6g} mm from their pitch circles); give base_diameter on "
                     "both gears to set the operating pressure angle from it", f"{p}.center_distance")
+        pairs[m.name] = pair
+    return pairs
 
 
 def _check_loops(spec) -> None:
@@ -211,33 +211,51 @@ def _resolve_files(spec, base_dir: str | None) -> None:
                         d.params[key] = str((Path(base_dir) / v).resolve())
 
 
-def _check_plugins(spec) -> None:
-    """Build every deviation and stiffness plugin now (files read, per-tooth values counted)."""
-    gears = {g.name: g for g in spec.gears}
+def _check_plugins(spec, pairs: dict[str, Any]) -> None:
+    """Build every stiffness and deviation plugin now and evaluate it on a few mesh positions, so
+    that what it would raise during the quasi-static analysis (a file it cannot read, one value per
+    tooth expected, …) is reported at load time under its field; a stiffness model that gives a
+    zero mesh stiffness is refused (the mesh would carry no load)."""
+    import numpy as np
+
+    from ..mesh.cells import cell_grid
+
+    def evaluate(build, where: str, use):
+        try:
+            inst = build()
+        except InputError as exc:
+            raise _input(exc, where) from None
+        except (OSError, ValueError, TypeError) as exc:
+            raise InputError(f"cannot build this plugin: {exc}", where) from None
+        try:
+            return use(inst)
+        except InputError as exc:
+            raise _input(exc, where) from None
+        except Exception:  # not the user's input (e.g. a plugin without that method): left to the analysis
+            return None
+
+    def _input(exc: InputError, where: str) -> InputError:
+        if exc.path and ("/" in exc.path or "\\" in exc.path or Path(exc.path).suffix):
+            return InputError(f"{exc.message}: {exc.path}", f"{where}.file")  # a file's fault
+        return _sub(exc, where)
+
     for i, m in enumerate(spec.meshes):
         p = f"meshes[{i}]"
-        try:
-            plugins.get("stiffness", m.stiffness.model)(**m.stiffness.params)
-        except InputError as exc:
-            raise _sub(exc, f"{p}.stiffness") from None
+        pair = pairs[m.name]
+        period = pair.mesh_period_angle if np.isfinite(pair.transverse_base_pitch) else 1.0
+        cells = cell_grid(pair, np.linspace(0.0, period, 4, endpoint=False), cells=min(m.cells, 8))
+        length = np.where(cells.active, cells.length, 0.0)
+        k = evaluate(lambda m=m: plugins.get("stiffness", m.stiffness.model)(**m.stiffness.params), f"{p}.stiffness",
+                     lambda inst, pair=pair, cells=cells: np.asarray(inst.stiffness_per_length(pair, cells),
+                                                                     dtype=float))
+        total = (k * length).sum(axis=1) if k is not None else np.ones(1)
+        if not np.all(np.isfinite(total)) or not np.any(total > 0):
+            field = f"{p}.stiffness.value" if "value" in m.stiffness.params else f"{p}.stiffness"
+            raise InputError(f"the mesh stiffness of model {m.stiffness.model!r} is 0 N/m here: the mesh couples "
+                             "nothing and would carry no load", field)
         for j, d in enumerate(m.deviations):
-            q = f"{p}.deviations[{j}]"
-            if d.model == "pitch_error":
-                member = d.params.get("member") or "pinion"
-                teeth = gears[m.pinion if member == "pinion" else m.gear].teeth
-                vals = d.params.get("values")
-                n = len(vals) if vals is not None and hasattr(vals, "__len__") else 1
-                if n != teeth:
-                    raise InputError(f"pitch_error on the {member} needs one value per tooth ({teeth} teeth), "
-                                     f"got {n}", f"{q}.values")
-            try:
-                plugins.get("deviations", d.model)(**d.params)
-            except InputError as exc:
-                if exc.path and ("/" in exc.path or "\\" in exc.path or Path(exc.path).suffix):
-                    raise InputError(f"{exc.message}: {exc.path}", f"{q}.file") from None  # a file's fault
-                raise _sub(exc, q) from None
-            except (OSError, ValueError, TypeError) as exc:
-                raise InputError(f"cannot build deviation {d.model!r}: {exc}", q) from None
+            evaluate(lambda d=d: plugins.get("deviations", d.model)(**d.params), f"{p}.deviations[{j}]",
+                     lambda inst, pair=pair, cells=cells: inst.normal_deviation(pair, cells))
 
 
 def check_model(spec, base_dir: str | None = None) -> None:
@@ -257,5 +275,5 @@ def check_model(spec, base_dir: str | None = None) -> None:
     _check_loops(spec)
     guarded(kinematics, "meshes", spec)
     geos = guarded(_check_gears, "gears", spec)
-    guarded(_check_meshes, "meshes", spec, geos)
-    _check_plugins(spec)
+    pairs = guarded(_check_meshes, "meshes", spec, geos)
+    _check_plugins(spec, pairs)

@@ -96,7 +96,7 @@ def _solver(model, solver: Any, solver_opts: Mapping[str, Any]) -> None:
         except Exception as exc:  # a plugin's own check failing on odd input is still user input
             raise InputError(f"invalid solver options: {exc}", f"solver {name}") from None
     nf = solver_opts.get("n_f")
-    if name == "ism" and nf is not None and not (isinstance(nf, (numbers.Real, np.floating)) and nf >= 1):
+    if "n_f" in getattr(cls, "parameters", {}) and nf is not None and not (isinstance(nf, (numbers.Real, np.floating)) and nf >= 1):
         raise InputError(f"n_f must be >= 1 (f_max = n_f × the highest mesh frequency; below 1 the mesh "
                          f"frequency itself is cut off), got {nf!r}", f"solver {name}.n_f")
 
