@@ -10,11 +10,20 @@ is written on the discrete spectrum of the base period (harmonics ω_k = kΩ,
 
 with T_α(ω) = 1 / (k_α − ω² m_α + j ω c_α) (our spectra use e^{+jωt}, the
 paper's eq. 24 the conjugate convention), until R_α = |ED_α⁽ᴸ⁾ − ED_α⁽ᴸ⁻¹⁾| /
-ED_α⁽ᴸ⁻¹⁾ < ε for every mode (29). The spectra are filtered (§4.3): components
-above f_max = n_f × max mesh frequency are dropped, and so are components whose
-share of a signal's energy is below ``energy_threshold`` (initial excitation
-spectra and every iterate). The products of convolution are the finite sums
-(30)–(32) over retained components, or zero-padded FFTs (same numbers).
+ED_α⁽ᴸ⁻¹⁾ < ε for every mode (29). The paper filters the spectra (§4.3):
+components above f_max = n_f × max mesh frequency (n_f = 10) are dropped, and so
+are components whose share of a signal's energy is below a threshold (1 %),
+on the initial excitation spectra and on every iterate. Both filters are
+options here and **off by default** (``n_f = 0``: every harmonic the samples
+resolve; ``energy_threshold = 0``): with the FFT product they save no time,
+and they cost accuracy — the 10-harmonic cut leaves 2–3.5 % of the
+fundamental at the low-speed quasi-static limit of spur units, and a 0.1 %
+threshold already moves the catalog DTEs by 3–27 % of their fluctuation
+(docs/validation.md §5–6). With the threshold on, a share is taken of the
+signal's fluctuating energy (the static mean excluded), per signal: each
+(speed, mode) spectrum and each Δk_s separately. The products of convolution
+are the finite sums (30)–(32) over retained components, or zero-padded FFTs
+(same numbers; low-rank mesh matrices are applied per rank component).
 
 Modal form: when M and K are not diagonal, the problem is projected on the
 modes of K φ = ω² M φ and the damping is reduced to the diagonal of Φᵀ C Φ
@@ -72,8 +81,8 @@ class IterativeSpectralMethod(PeriodicSolver):
     parameters: ClassVar[dict[str, Param]] = {
         "tolerance": Param(None, 1e-6, "convergence threshold ε on R_α (eq. 29) and on the relative change of the spectra [-]", minimum=0.0),
         "relaxation": Param(None, 0.2, "relaxation factor σ of eq. (27–28); the paper uses 0.2 for spur gears [-]", minimum=0.0, maximum=0.95),
-        "energy_threshold": Param(None, 0.001, "energy share below which a spectral component is dropped (§4.3, 1 %) [-]; 0 keeps all", minimum=0.0, maximum=1.0),
-        "n_f": Param(None, 10.0, "f_max = n_f × max mesh frequency (§4.3) [-]", minimum=0.0),
+        "energy_threshold": Param(None, 0.0, "energy share of a signal's fluctuating part below which a spectral component is dropped (§4.3; the paper uses 0.01) [-]; 0 (default) keeps all", minimum=0.0, maximum=1.0),
+        "n_f": Param(None, 0.0, "f_max = n_f × max mesh frequency (§4.3; the paper uses 10) [-]; 0 (default): no cut, every harmonic the samples resolve", minimum=0.0),
         "max_iterations": Param(None, 200, "maximum number of iterations", kind="int", minimum=1),
         "acceleration": Param(None, "none", "'none' (relaxation, eq. 27–28) or 'anderson' mixing on the same fixed point", kind="str", choices=("none", "anderson")),
         "anderson_memory": Param(None, 8, "number of previous iterates Anderson mixing uses", kind="int", minimum=1),
@@ -109,16 +118,21 @@ class IterativeSpectralMethod(PeriodicSolver):
         N, S = p0.n_samples, p0.n_meshes
         mf: ModalForm = modal_form(p0)
         # f_max in harmonics of the base period: n_f × f_mesh × T is speed independent
-        K = int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9))
-        K = min(K, (N - 1) // 2)
+        K = (N - 1) // 2
+        if o["n_f"] > 0:
+            K = min(K, int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9)))
         periods = np.array([p.period for p in problems])
         om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
         Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
         thr = o["energy_threshold"]
+
+        def filt(D: np.ndarray) -> np.ndarray:
+            """The energy filter of §4.3 (criterion i), per signal: a no-op at threshold 0."""
+            return D if thr <= 0 else np.where(energy_filter(D, thr), D, 0)
+
         F = spectrum(np.stack([mf.to_modal(p.force) for p in problems]), K)  # (P, n, K+1)
-        F = np.where(energy_filter(F, thr), F, 0)
-        dK = spectrum(p0.stiffness_variation, K)  # (S, K+1)
-        dK = np.where(energy_filter(dK, thr), dK, 0)
+        F = filt(F)
+        dK = filt(spectrum(p0.stiffness_variation, K))  # (S, K+1)
         product = (ConvolutionProduct if o["product"] == "convolution" else FFTProduct)(dK)
         w = weights(K)
 
@@ -138,12 +152,16 @@ class IterativeSpectralMethod(PeriodicSolver):
                 Z = product(Y, R)
             return Tf_act * (F_act - Z)
 
-        def filt(D: np.ndarray) -> np.ndarray:
-            return np.where(energy_filter(D, thr), D, 0)
+        def energy(X: np.ndarray) -> np.ndarray:
+            """Mean square per signal (Parseval, eq. 29's ED), over the last axis."""
+            e = X.real**2
+            e += X.imag**2
+            return e @ w
 
         P = len(problems)
         D = filt(Tf * F)  # eq. (25)
-        E0 = np.einsum("k,pak->p", w, np.abs(D) ** 2)
+        ED = energy(D)  # (P, n)
+        E0 = ED.sum(axis=1)
         active = np.ones(P, dtype=bool)
         converged = np.zeros(P, dtype=bool)
         diverged = np.zeros(P, dtype=bool)
@@ -158,8 +176,10 @@ class IterativeSpectralMethod(PeriodicSolver):
             if not active.any():
                 break
             idx = np.nonzero(active)[0]
-            Tf_act, F_act = Tf[idx], F[idx]
-            Dold = D[idx]
+            full = idx.size == P
+            Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
+            Dold = D if full else D[idx]
+            ED_old = ED if full else ED[idx]
             Dnew = G_of(Dold)  # eq. (26)
             if o["acceleration"] == "anderson":
                 out = np.empty_like(Dnew)
@@ -172,15 +192,18 @@ class IterativeSpectralMethod(PeriodicSolver):
                         hist[pi].pop(0)
                 Dnew = out
             else:
-                Dnew = (1 - sigma) * Dnew + sigma * Dold  # eq. (27–28)
+                Dnew *= 1 - sigma  # eq. (27–28)
+                Dnew += sigma * Dold
             Dnew = filt(Dnew)
-            ED_new = np.einsum("k,pak->pa", w, np.abs(Dnew) ** 2)
-            ED_old = np.einsum("k,pak->pa", w, np.abs(Dold) ** 2)
+            ED_new = energy(Dnew)
             sig = ED_old > 1e-24 * ED_old.max(axis=1, keepdims=True)
             Ra = np.where(sig, np.abs(ED_new - ED_old) / np.where(sig, ED_old, 1), 0).max(axis=1)  # eq. (29)
-            change = np.sqrt(np.einsum("k,pak->p", w, np.abs(Dnew - Dold) ** 2) / np.maximum(ED_new.sum(axis=1), 1e-300))
+            change = np.sqrt(energy(Dnew - Dold).sum(axis=1) / np.maximum(ED_new.sum(axis=1), 1e-300))
             res = Ra if o["criterion"] == "energy" else np.maximum(Ra, change)
-            D[idx] = Dnew
+            if full:
+                D, ED = Dnew, ED_new
+            else:
+                D[idx], ED[idx] = Dnew, ED_new
             for j, pi in enumerate(idx):
                 residuals[pi].append(float(res[j]))
                 iterations[pi] = it

@@ -124,6 +124,27 @@ class FFTProduct:
         self.K = K1 - 1
         self.L = sfft.next_fast_len(3 * self.K + 1, real=True)
         self.dk_t = sfft.irfft(dK * self.L, n=self.L, axis=-1)  # (S, L)
+        self._fac_G: np.ndarray | None = None
+        self._fac: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def _factors(self, G: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """(U σ (n, R), Vᵀ (R, n), mesh index (R,)) of the SVDs of the G_s, or None when R ≥ n."""
+        if self._fac_G is G:
+            return self._fac
+        S, a, b = G.shape
+        Us, Vts, idx = [], [], []
+        for s in range(S):
+            u, sv, vt = np.linalg.svd(G[s])
+            r = int(np.count_nonzero(sv > 1e-12 * max(sv.max(initial=0.0), 1e-300)))
+            Us.append(u[:, :r] * sv[:r])
+            Vts.append(vt[:r])
+            idx.extend([s] * r)
+        R = len(idx)
+        fac = None
+        if 0 < R < min(a, b):
+            fac = (np.concatenate(Us, axis=1), np.concatenate(Vts, axis=0), np.array(idx, dtype=int))
+        self._fac_G, self._fac = G, fac
+        return fac
 
     def __call__(self, Y: np.ndarray, R: np.ndarray | None = None) -> np.ndarray:
         y = sfft.irfft(Y * self.L, n=self.L, axis=-1)  # (..., S, n, L)
@@ -131,11 +152,23 @@ class FFTProduct:
         return sfft.rfft(z, axis=-1)[..., : self.K + 1] / self.L
 
     def apply(self, G: np.ndarray, D: np.ndarray) -> np.ndarray:
-        """Σ_s ΔK_s ⊗ (G_s D) for spectra D (P, n, K+1), with one inverse FFT per mode.
+        """Σ_s ΔK_s ⊗ (G_s D) for spectra D (P, n, K+1).
 
-        The inverse transform is linear, so G_s is applied to the time signal of D
-        (one gemm for all meshes and speeds) instead of transforming every G_s D.
+        When the mesh matrices have low rank (Σ_s rank G_s < n: the paper's
+        rank-one Δk_s V_ms V_msᵀ, or a few components of the per-cell model),
+        G_s = Σ_r σ_r u_r v_rᵀ is applied as Σ_r σ_r u_r [ΔK_s ⊗ (v_rᵀ D)]: one
+        inverse and one forward FFT per rank component instead of per mode.
+        Otherwise G_s is applied to the time signal of D (one inverse FFT per mode,
+        one gemm for all meshes and speeds). Both are the same linear map.
         """
+        fac = self._factors(G)
+        if fac is not None:
+            U, Vt, s_of = fac
+            W = Vt.astype(complex) @ D  # (P, R, K+1)
+            w = sfft.irfft(W * self.L, n=self.L, axis=-1)  # (P, R, L)
+            w *= self.dk_t[s_of][None]
+            Wz = sfft.rfft(w, axis=-1)[..., : self.K + 1] / self.L
+            return U.astype(complex) @ Wz
         S, a, b = G.shape
         P = D.shape[0]
         d = sfft.irfft(D * self.L, n=self.L, axis=-1)  # (P, b, L)

@@ -28,16 +28,39 @@ def test_hill_truncation_converged(reference: np.ndarray) -> None:
 
 @pytest.mark.parametrize("product", ["convolution", "fft"])
 def test_ism_unfiltered_matches_hill(reference: np.ndarray, product: str) -> None:
-    # f_max = 10 × 3/T = 30 harmonics; no energy filter
-    sol = get("ism").solve(ltp3(), energy_threshold=0, tolerance=1e-10, product=product)
+    # the paper's f_max = 10 × 3/T = 30 harmonics; no energy filter
+    sol = get("ism").solve(ltp3(), n_f=10, energy_threshold=0, tolerance=1e-10, product=product)
     assert sol.converged and sol.stable
     assert sol.info["harmonics"] == 30
     assert rel(sol.response, reference) < 1e-6
 
 
-def test_ism_default_filter_is_approximate(reference: np.ndarray) -> None:
-    # 1 % energy filter (paper default) keeps the main components only: a few % error
-    sol = get("ism").solve(ltp3())
+#: first natural frequency of ltp3() × T (T = 1 ms)
+F1T = 2.91476
+
+
+@pytest.mark.parametrize("period_scale", [3 / (0.5 * F1T), 3 / (0.9 * F1T), 3 / F1T, 1 / F1T])
+def test_ism_defaults_match_hill(period_scale: float) -> None:
+    """Default options: no energy filter, no f_max cut (every harmonic of the 256 samples).
+
+    Reference: Hill's harmonic balance (80 harmonics, converged to 1e-12). The periods put
+    the 3rd harmonic (Δk_1 and the force) at 0.5, 0.9 and 1.0 of the first resonance, then
+    the fundamental on it. Tolerance 1e-4 of the max response (measured ≤ 3e-7); the paper's
+    filter (1 %, n_f = 10) must be visibly worse (> 1e-3; measured 1–6 %).
+    """
+    p = ltp3().with_period(1e-3 * period_scale)
+    ref = hill_response(p, 80)
+    sol = get("ism").solve(p)
+    assert sol.converged and sol.stable
+    assert sol.info["harmonics"] == 127  # (N − 1) // 2
+    assert rel(sol.response, ref) < 1e-4
+    paper = get("ism").solve(p, energy_threshold=0.01, n_f=10)
+    assert rel(paper.response, ref) > 1e-3
+
+
+def test_paper_filter_is_approximate(reference: np.ndarray) -> None:
+    # the paper's 1 % energy filter keeps the main components only: a few % error
+    sol = get("ism").solve(ltp3(), energy_threshold=0.01, n_f=10)
     assert sol.converged
     assert 1e-4 < rel(sol.response, reference) < 0.1
 
