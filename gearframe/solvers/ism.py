@@ -48,6 +48,7 @@ from collections.abc import Sequence
 from typing import Any, ClassVar
 
 import numpy as np
+import scipy.fft as sfft
 
 from ..errors import InputError
 from ..plugins.base import Param, Solution
@@ -70,6 +71,70 @@ def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndar
     dF = np.stack([f - h[1] for h in hist], axis=1)
     gamma, *_ = np.linalg.lstsq(dF, f, rcond=1e-12)
     return x + beta * f - (dX + beta * dF) @ gamma
+
+
+def _mesh_subspace(G: np.ndarray, rtol: float = 1e-12) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """G_s = Q_L B_s Q_Rᵀ with orthonormal Q_L (n, q), Q_R (n, q'): the common column / row spaces.
+
+    The paper's mesh matrices are rank one (Δk_s V_ms V_msᵀ), so q = S; the per-cell
+    model spans at most the 12 dofs of each pair. None when every G_s is zero.
+    """
+    S, n, _ = G.shape
+
+    def basis(A: np.ndarray) -> np.ndarray:
+        u, sv, _ = np.linalg.svd(A, full_matrices=False)
+        if sv.size == 0 or sv[0] <= 0:
+            return u[:, :0]
+        return u[:, : int(np.count_nonzero(sv > rtol * sv[0]))]
+
+    QL = basis(np.concatenate(list(G), axis=1))
+    QR = basis(np.concatenate([g.T for g in G], axis=1))
+    if QL.shape[1] == 0 or QR.shape[1] == 0:
+        return None
+    B = np.einsum("na,snm,mb->sab", QL, G, QR)
+    return QL, QR, B
+
+
+class _ReducedMap:
+    """The map of eq. (26) written on u = Q_Rᵀ D (P, q', K+1), for mesh matrices of low rank.
+
+    D⁽ᴸ⁾ = T (F − Q_L Z(u⁽ᴸ⁻¹⁾)), Z(u) = Σ_s B_s (ΔK_s ⊗ u) (zero-padded FFTs), hence
+    u⁽ᴸ⁾ = Q_Rᵀ T F − H Z(u⁽ᴸ⁻¹⁾) with the receptances H(ω_k) = Q_Rᵀ T(ω_k) Q_L (q' × q).
+    Relaxation (27–28) and Anderson mixing are linear, so they give the same sequence
+    on u as on D; the modal spectra are recovered once, at the end (:meth:`modal`).
+    """
+
+    def __init__(self, QL: np.ndarray, QR: np.ndarray, B: np.ndarray, Tf: np.ndarray, F: np.ndarray,
+                 product: FFTProduct) -> None:
+        self.QL, self.Tf, self.F, self.prod = QL.astype(complex), Tf, F, product
+        S, q, q2 = B.shape
+        self.S, self.q = S, q
+        self.B = B.reshape(S * q, q2)  # rows (s, a)
+        QRc = QR.T.astype(complex)
+        # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
+        self.H = np.stack([QRc @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)  # (P, q', q, K+1)
+        self.u0 = QRc @ (Tf * F)  # (P, q', K+1)
+
+    def Z(self, u: np.ndarray) -> np.ndarray:
+        """Σ_s B_s (ΔK_s ⊗ u): (P', q', K+1) → (P', q, K+1)."""
+        L, K = self.prod.L, self.prod.K
+        ut = sfft.irfft(u * L, n=L, axis=-1)  # (P', q', L)
+        bu = (self.B @ ut).reshape(u.shape[0], self.S, self.q, L)  # B_s u(t)
+        z = np.einsum("sl,psal->pal", self.prod.dk_t, bu)
+        return sfft.rfft(z, axis=-1)[..., : K + 1] / L
+
+    def __call__(self, u: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        full = idx.size == self.u0.shape[0]
+        H, u0 = (self.H, self.u0) if full else (self.H[idx], self.u0[idx])
+        Z = self.Z(u)
+        out = u0.copy()
+        for b in range(self.q):
+            out -= H[:, :, b, :] * Z[:, None, b, :]
+        return out
+
+    def modal(self, u: np.ndarray) -> np.ndarray:
+        """The modal spectra D = T (F − Q_L Z(u)) (P, n, K+1) of mesh coordinates u."""
+        return self.Tf * (self.F - self.QL @ self.Z(u))
 
 
 class IterativeSpectralMethod(PeriodicSolver):
@@ -137,6 +202,11 @@ class IterativeSpectralMethod(PeriodicSolver):
         w = weights(K)
 
         G2 = mf.G.reshape(-1, mf.G.shape[-1]).astype(complex) if S else None
+        P = len(problems)
+        # reduced iteration on the mesh coordinates when the G_s share a small subspace
+        sub = _mesh_subspace(mf.G) if (S and thr <= 0 and isinstance(product, FFTProduct)) else None
+        if sub is not None and sub[0].shape[1] ** 2 > mf.G.shape[1]:
+            sub = None
 
         def G_of(D: np.ndarray) -> np.ndarray:
             """The right-hand side of eq. (26) for iterates D (P', n, K+1)."""
@@ -158,10 +228,21 @@ class IterativeSpectralMethod(PeriodicSolver):
             e += X.imag**2
             return e @ w
 
-        P = len(problems)
-        D = filt(Tf * F)  # eq. (25)
-        ED = energy(D)  # (P, n)
-        E0 = ED.sum(axis=1)
+        if sub is None:
+            X = filt(Tf * F)  # eq. (25)
+            step = G_of
+        else:
+            # D = T (F − Q_L Z(u)) with Z(u) = Σ_s B_s (ΔK_s ⊗ u), u = Q_Rᵀ D: the iterates of D are
+            # linear in u, so relaxing / accelerating u is the same sequence in far fewer unknowns
+            QL, QR, B = sub
+            lin = _ReducedMap(QL, QR, B, Tf, F, product)
+            X = lin.u0.copy()  # eq. (25) in mesh coordinates
+
+            def step(u: np.ndarray) -> np.ndarray:
+                return lin(u, idx)
+
+        EX = energy(X)  # (P, n) or (P, q)
+        E0 = EX.sum(axis=1)
         active = np.ones(P, dtype=bool)
         converged = np.zeros(P, dtype=bool)
         diverged = np.zeros(P, dtype=bool)
@@ -178,40 +259,41 @@ class IterativeSpectralMethod(PeriodicSolver):
             idx = np.nonzero(active)[0]
             full = idx.size == P
             Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
-            Dold = D if full else D[idx]
-            ED_old = ED if full else ED[idx]
-            Dnew = G_of(Dold)  # eq. (26)
+            Xold = X if full else X[idx]
+            EX_old = EX if full else EX[idx]
+            Xnew = step(Xold)  # eq. (26)
             if o["acceleration"] == "anderson":
-                out = np.empty_like(Dnew)
+                out = np.empty_like(Xnew)
                 for j, pi in enumerate(idx):
-                    x = Dold[j].view(float).ravel()
-                    g = Dnew[j].view(float).ravel()
-                    out[j] = _anderson(x, g, hist[pi], 1 - sigma).view(complex).reshape(Dnew[j].shape)
+                    x = Xold[j].view(float).ravel()
+                    g = Xnew[j].view(float).ravel()
+                    out[j] = _anderson(x, g, hist[pi], 1 - sigma).view(complex).reshape(Xnew[j].shape)
                     hist[pi].append((x.copy(), g - x))
                     if len(hist[pi]) > o["anderson_memory"]:
                         hist[pi].pop(0)
-                Dnew = out
+                Xnew = out
             else:
-                Dnew *= 1 - sigma  # eq. (27–28)
-                Dnew += sigma * Dold
-            Dnew = filt(Dnew)
-            ED_new = energy(Dnew)
-            sig = ED_old > 1e-24 * ED_old.max(axis=1, keepdims=True)
-            Ra = np.where(sig, np.abs(ED_new - ED_old) / np.where(sig, ED_old, 1), 0).max(axis=1)  # eq. (29)
-            change = np.sqrt(energy(Dnew - Dold).sum(axis=1) / np.maximum(ED_new.sum(axis=1), 1e-300))
+                Xnew *= 1 - sigma  # eq. (27–28)
+                Xnew += sigma * Xold
+            Xnew = filt(Xnew) if sub is None else Xnew
+            EX_new = energy(Xnew)
+            sig = EX_old > 1e-24 * EX_old.max(axis=1, keepdims=True)
+            Ra = np.where(sig, np.abs(EX_new - EX_old) / np.where(sig, EX_old, 1), 0).max(axis=1)  # eq. (29)
+            change = np.sqrt(energy(Xnew - Xold).sum(axis=1) / np.maximum(EX_new.sum(axis=1), 1e-300))
             res = Ra if o["criterion"] == "energy" else np.maximum(Ra, change)
             if full:
-                D, ED = Dnew, ED_new
+                X, EX = Xnew, EX_new
             else:
-                D[idx], ED[idx] = Dnew, ED_new
+                X[idx], EX[idx] = Xnew, EX_new
             for j, pi in enumerate(idx):
                 residuals[pi].append(float(res[j]))
                 iterations[pi] = it
-            bad = ~np.isfinite(res) | (ED_new.sum(axis=1) > _DIVERGENCE * np.maximum(E0[idx], 1e-300))
+            bad = ~np.isfinite(res) | (EX_new.sum(axis=1) > _DIVERGENCE * np.maximum(E0[idx], 1e-300))
             done = res < tol
             converged[idx[done & ~bad]] = True
             diverged[idx[bad]] = True
             active[idx[done | bad]] = False
+        D = X if sub is None else lin.modal(X)
         out: list[Solution] = []
         floquets = floquet_batch(problems, o["floquet_substeps"]) if o["stability"] else None
         for i, p in enumerate(problems):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gearframe.solvers import get
+from gearframe.solvers import ParametricProblem, get
 from gearframe.solvers.hill import hill_response
 
 from .cases import ltp3
@@ -97,3 +97,41 @@ def test_newmark_substeps_refine() -> None:
     e1 = rel(get("newmark").solve(p, steady_state="shooting").response, ref)
     e2 = rel(get("newmark").solve(p, steady_state="shooting", substeps=2).response, ref)
     assert 3.6 < e1 / e2 < 4.4
+
+
+def _rank_one_problem(n: int = 12, N: int = 128, T: float = 1e-3) -> ParametricProblem:
+    """n-dof chain with two rank-one meshes (the paper's Δk_s V_ms V_msᵀ form), non-modal M and K."""
+    rng = np.random.default_rng(7)
+    Om = 2 * np.pi / T
+    t = np.arange(N) * T / N
+    k = (8 * Om) ** 2
+    K = k * (2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1))
+    K[-1, -1] = k
+    M = np.diag(rng.uniform(0.5, 1.5, n))
+    C = 0.1 * M * Om + 2e-3 * K / Om
+    v1, v2 = (v / np.linalg.norm(v) for v in rng.normal(size=(2, n)))
+    G = np.stack([np.outer(v1, v1), np.outer(v2, v2)])
+    dk = 0.3 * Om**2 * np.stack([np.sign(np.cos(3 * Om * t)) + 0.2 * np.cos(Om * t), np.sign(np.sin(2 * Om * t))])
+    f = rng.normal(size=(n, 1)) * (1 + np.cos(3 * Om * t) + 0.1 * np.sin(Om * t))[None]
+    return ParametricProblem(M, C, K, G, dk, f, T, mesh_frequencies=[3 / T, 2 / T])
+
+
+def test_reduced_mesh_coordinate_iteration_is_the_same_fixed_point() -> None:
+    """Low-rank mesh matrices: the FFT product iterates on u = Q_Rᵀ D (2 unknowns per harmonic).
+
+    Reference: Hill (all 63 harmonics of the 128 samples) and the convolution product,
+    which iterates on every mode. Square-wave Δk (slowly decaying spectrum) with a
+    non-modal M/K. Tolerance 1e-6 of the max response at ε = 1e-10 (measured 2.3e-7: Hill
+    keeps the Nyquist term of Δk, the ISM spectra stop at 63).
+    """
+    p = _rank_one_problem()
+    ref = hill_response(p, 63)
+    fft = get("ism").solve(p, tolerance=1e-10)
+    conv = get("ism").solve(p, tolerance=1e-10, product="convolution")
+    assert fft.converged and conv.converged
+    assert rel(fft.response, ref) < 1e-6
+    assert rel(conv.response, ref) < 1e-6
+    anderson = get("ism").solve(p, tolerance=1e-10, acceleration="anderson")
+    assert rel(anderson.response, ref) < 1e-6
+    assert rel(get("ism").solve(p).response, ref) < 1e-4  # defaults (ε = 1e-6): measured 2.7e-7
+    assert rel(get("ism").solve(p, energy_threshold=0.01, n_f=10).response, ref) > 0.01  # paper: 9 %
