@@ -10,6 +10,7 @@ import xarray as xr
 from ..errors import InputError
 from ..model import load
 from ..results.descriptions import describe
+from ..results.postprocess import total_te
 from ..units import to_si_array, unit_attrs
 from .options import BUILD_OPTIONS, split_options
 
@@ -194,4 +195,4 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "base_period_revolutions": float(b.base_period_revolutions),
         },
     )
-    return describe(ds)
+    return describe(ds.assign(total_te(ds)))

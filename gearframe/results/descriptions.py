@@ -37,6 +37,8 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "contact_loss": ("partial or total loss of contact seen over the period", "VA §5.1 (tooth separation)"),
     "total_contact_loss": ("every cell of the mesh out of contact at some instant", "VA §5.1"),
     "te_total": ("total TE: mesh deflection minus the kinematic TE e_s(M*)", "VA eq. 1-4"),
+    "te_total_spectrum": ("complex amplitude of the total TE per order, single-sided", "VA §4.3, §6 (spectra of the TE)"),
+    "sf_te_total": ("shape factor of the total TE, mean excluded", "VA eq. 33 on te_total"),
     "te_under_load": ("quasi-static TE under load", "VA §3.3 (eq. 5 with eq. 18)"),
     "te_no_load": ("kinematic (no-load) TE e_s(M*)", "VA eq. 2"),
     "static_mesh_force": ("static mesh force of the time-averaged system k_ms V̂_ms·X̄o", "VA eq. 14-17"),

@@ -18,7 +18,7 @@ from ..errors import InputError
 from ..units import to_si_array, unit_attrs
 
 __all__ = ["select_speed", "order_spectrum", "frequency_spectrum", "waterfall", "dominant_order", "campbell",
-           "find_critical_speeds", "compare", "quasi_static_deviation"]
+           "find_critical_speeds", "compare", "quasi_static_deviation", "total_te"]
 
 
 def _speed_value(speed: Any) -> float:
@@ -272,3 +272,30 @@ def quasi_static_deviation(ds: xr.Dataset, speed_index: int = 0, harmonics: int 
         idx = [k * h for h in range(1, harmonics + 1)]
         out.append(np.abs(d[s, idx] - q[s, idx]).max() / np.abs(q[s, k]))
     return np.array(out)
+
+
+def total_te(ds: xr.Dataset) -> dict[str, xr.DataArray]:
+    """``te_total_spectrum(speed, mesh, order)`` and ``sf_te_total(speed, mesh)`` of a run dataset's ``te_total``.
+
+    Same conventions as ``dte_spectrum`` and ``sf_te``: single-sided complex
+    amplitudes c_k on the dataset's ``order`` coordinate, and the shape factor
+    of eq. 33 with the mean excluded, (Σ_{k≥1} |c_k|²)^{1/2} over every
+    harmonic of the base period. The total TE (mesh deflection minus the
+    kinematic TE e_s(M*)) is what the paper's pitch-error curves and spectral
+    families (f1, f2, Nfm ± f) describe. Returns the two variables, for
+    ``ds.assign(...)``.
+    """
+    te = ds["te_total"]
+    N = te.sizes["angle"]
+    spec = np.fft.rfft(te.values, axis=te.get_axis_num("angle")) / N
+    spec = np.moveaxis(spec, te.get_axis_num("angle"), -1)
+    spec[..., 1:] *= 2.0
+    sf = np.sqrt(np.sum(np.abs(spec[..., 1:]) ** 2, axis=-1))
+    k = np.rint(ds["order"].values * float(ds.attrs["base_period_revolutions"])).astype(int)
+    dims = tuple(d for d in te.dims if d != "angle")
+    return {
+        "te_total_spectrum": xr.DataArray(spec[..., k], dims=(*dims, "order"),
+                                          attrs=unit_attrs("m", "complex amplitude of the total TE, single-sided")),
+        "sf_te_total": xr.DataArray(sf, dims=dims,
+                                    attrs=unit_attrs("m", "shape factor of the total TE, eq. 33, mean excluded")),
+    }
