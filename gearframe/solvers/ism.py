@@ -73,60 +73,77 @@ def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndar
     return x + beta * f - (dX + beta * dF) @ gamma
 
 
-def _mesh_subspace(G: np.ndarray, rtol: float = 1e-12) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """G_s = Q_L B_s Q_Rᵀ with orthonormal Q_L (n, q), Q_R (n, q'): the common column / row spaces.
+def _mesh_subspace(G: np.ndarray, dk: np.ndarray, rtol: float = 1e-6) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """ΔK(t) = Σ_s Δk_s(t) G_s = Q_L [Σ_s Δk_s(t) B_s] Q_Rᵀ with orthonormal Q_L (n, q), Q_R (n, q').
 
-    The paper's mesh matrices are rank one (Δk_s V_ms V_msᵀ), so q = S; the per-cell
-    model spans at most the 12 dofs of each pair. None when every G_s is zero.
+    Q_L and Q_R span the column and row spaces of ΔK(t) over all samples t: the left
+    singular vectors of [M_1 … M_S], M_j = Σ_s W_sj G_s with W Wᵀ = Δk Δkᵀ (so that
+    Σ_j M_j M_jᵀ = Σ_t ΔK ΔKᵀ; likewise for the rows), whose singular values exceed
+    ``rtol`` × the largest: ΔK(t) is kept to ``rtol`` (RMS over the period). The paper's mesh matrices are rank one
+    (Δk_s V_ms V_msᵀ): q = S. In the per-cell model V_i = V_0 + z_i V_1 (the lever arm
+    of a cell about the gear centres varies only across the face), so its many POD
+    components span 2 directions per mesh (the catalog's next singular values are
+    1e-7–1e-10 of the largest: round-off of the 12-dof POD, dropped at ``rtol`` = 1e-6,
+    which moves the response by ~1e-7 of its parametric part). None when ΔK vanishes.
     """
-    S, n, _ = G.shape
+    lam, U = np.linalg.eigh(dk @ dk.T)  # Δk Δkᵀ = U Λ Uᵀ
+    W = U * np.sqrt(np.clip(lam, 0.0, None))  # Σ_t ΔK ΔKᵀ = Σ_j M_j M_jᵀ with M_j = Σ_s W_sj G_s
+    M = np.tensordot(W, G, axes=(0, 0))  # (S, n, n)
 
-    def basis(A: np.ndarray) -> np.ndarray:
-        u, sv, _ = np.linalg.svd(A, full_matrices=False)
-        if sv.size == 0 or sv[0] <= 0:
+    def basis(C: np.ndarray) -> np.ndarray:
+        u, sv, _ = np.linalg.svd(C, full_matrices=False)
+        if sv.size == 0 or not sv[0] > 0:
             return u[:, :0]
         return u[:, : int(np.count_nonzero(sv > rtol * sv[0]))]
 
-    QL = basis(np.concatenate(list(G), axis=1))
-    QR = basis(np.concatenate([g.T for g in G], axis=1))
+    QL = basis(np.concatenate(list(M), axis=1))
+    QR = basis(np.concatenate([m.T for m in M], axis=1))
     if QL.shape[1] == 0 or QR.shape[1] == 0:
         return None
-    B = np.einsum("na,snm,mb->sab", QL, G, QR)
+    B = QL.T @ G @ QR  # (S, q, q')
     return QL, QR, B
 
 
 class _ReducedMap:
     """The map of eq. (26) written on u = Q_Rᵀ D (P, q', K+1), for mesh matrices of low rank.
 
-    D⁽ᴸ⁾ = T (F − Q_L Z(u⁽ᴸ⁻¹⁾)), Z(u) = Σ_s B_s (ΔK_s ⊗ u) (zero-padded FFTs), hence
-    u⁽ᴸ⁾ = Q_Rᵀ T F − H Z(u⁽ᴸ⁻¹⁾) with the receptances H(ω_k) = Q_Rᵀ T(ω_k) Q_L (q' × q).
-    Relaxation (27–28) and Anderson mixing are linear, so they give the same sequence
-    on u as on D; the modal spectra are recovered once, at the end (:meth:`modal`).
+    D⁽ᴸ⁾ = T (F − Q_L Z(u⁽ᴸ⁻¹⁾)) with Z(u) = Σ_s B_s (ΔK_s ⊗ u), computed in the time
+    domain on zero-padded samples as ΔK(t) u(t), ΔK(t) = Σ_s Δk_s(t) B_s (q × q'): one
+    small matrix per sample, whatever the number of mesh matrices. Hence
+    u⁽ᴸ⁾ = Q_Rᵀ T F − Q_Rᵀ T Q_L Z(u⁽ᴸ⁻¹⁾); the receptances H(ω_k) = Q_Rᵀ T(ω_k) Q_L
+    are stored when q q' ≤ n, otherwise applied through the modes. Relaxation (27–28)
+    and Anderson mixing are linear, so they give the same sequence on u as on D; the
+    modal spectra are recovered once, at the end (:meth:`modal`).
     """
 
     def __init__(self, QL: np.ndarray, QR: np.ndarray, B: np.ndarray, Tf: np.ndarray, F: np.ndarray,
                  product: FFTProduct) -> None:
         self.QL, self.Tf, self.F, self.prod = QL.astype(complex), Tf, F, product
         S, q, q2 = B.shape
-        self.S, self.q = S, q
-        self.B = B.reshape(S * q, q2)  # rows (s, a)
-        QRc = QR.T.astype(complex)
-        # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
-        self.H = np.stack([QRc @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)  # (P, q', q, K+1)
-        self.u0 = QRc @ (Tf * F)  # (P, q', K+1)
+        self.q = q
+        self.Kt = np.ascontiguousarray(np.tensordot(product.dk_t, B, axes=(0, 0)))  # (L, q, q'): ΔK(t)
+        self.QRt = QR.T.astype(complex)  # (q', n)
+        n = QL.shape[0]
+        self.H = None
+        if q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
+            self.H = np.stack([self.QRt @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)
+        self.u0 = self.QRt @ (Tf * F)  # (P, q', K+1)
 
     def Z(self, u: np.ndarray) -> np.ndarray:
         """Σ_s B_s (ΔK_s ⊗ u): (P', q', K+1) → (P', q, K+1)."""
         L, K = self.prod.L, self.prod.K
         ut = sfft.irfft(u * L, n=L, axis=-1)  # (P', q', L)
-        bu = (self.B @ ut).reshape(u.shape[0], self.S, self.q, L)  # B_s u(t)
-        z = np.einsum("sl,psal->pal", self.prod.dk_t, bu)
+        z = np.einsum("lab,pbl->pal", self.Kt, ut)  # (P', q, L)
         return sfft.rfft(z, axis=-1)[..., : K + 1] / L
 
     def __call__(self, u: np.ndarray, idx: np.ndarray) -> np.ndarray:
         full = idx.size == self.u0.shape[0]
-        H, u0 = (self.H, self.u0) if full else (self.H[idx], self.u0[idx])
         Z = self.Z(u)
+        u0 = self.u0 if full else self.u0[idx]
+        if self.H is None:
+            Tf = self.Tf if full else self.Tf[idx]
+            return u0 - self.QRt @ (Tf * (self.QL @ Z))
+        H = self.H if full else self.H[idx]
         out = u0.copy()
         for b in range(self.q):
             out -= H[:, :, b, :] * Z[:, None, b, :]
@@ -204,9 +221,9 @@ class IterativeSpectralMethod(PeriodicSolver):
         G2 = mf.G.reshape(-1, mf.G.shape[-1]).astype(complex) if S else None
         P = len(problems)
         # reduced iteration on the mesh coordinates when the G_s share a small subspace
-        sub = _mesh_subspace(mf.G) if (S and thr <= 0 and isinstance(product, FFTProduct)) else None
-        if sub is not None and sub[0].shape[1] ** 2 > mf.G.shape[1]:
-            sub = None
+        sub = _mesh_subspace(mf.G, p0.stiffness_variation) if (S and thr <= 0 and isinstance(product, FFTProduct)) else None
+        if sub is not None and max(sub[0].shape[1], sub[1].shape[1]) >= mf.G.shape[1]:
+            sub = None  # no smaller subspace: iterate on the modes
 
         def G_of(D: np.ndarray) -> np.ndarray:
             """The right-hand side of eq. (26) for iterates D (P', n, K+1)."""
