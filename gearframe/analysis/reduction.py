@@ -73,9 +73,31 @@ def _damping(spec, n_modes: int, override) -> np.ndarray:
     return z[:n_modes]
 
 
+#: deviations whose normal deviation does not vary across the face width (or is purely kinematic):
+#: with spur teeth the averaged structure vector of eq. 8 is then close to the cells' (docs/validation.md §0.4)
+_FACE_UNIFORM_DEVIATIONS = ("pitch_error", "tip_relief", "eccentricity")
+
+
+def default_linearisation(system: System) -> str:
+    """``"cells"`` where the paper's averaged V_ms is measurably off, else ``"averaged"``.
+
+    The average misses the rocking moments of a centre of pressure that moves across
+    the face: helical meshes (contact lines sweep the width), lead crowning,
+    misalignment, flank topographies and any plugin deviation not known to be
+    uniform across the face. Spur meshes with profile/pitch deviations keep the
+    paper's model (the two agree with contact Newmark to its time-step error there).
+    """
+    for me in system.meshes:
+        if abs(float(me.pair.base_helix_angle)) > 1e-9:
+            return "cells"
+        if any(getattr(d, "name", "") not in _FACE_UNIFORM_DEVIATIONS for d in me.deviations):
+            return "cells"
+    return "averaged"
+
+
 def reduced_system(model, *, modes: int | None = None, reduced: bool = True, damping=None,
                    selection: str = "strain_energy", contact: bool = False,
-                   linearisation: str = "averaged") -> ReducedSystem:
+                   linearisation: str = "auto") -> ReducedSystem:
     """Assemble, analyse and reduce once; cached per options on the system.
 
     ``modes``: pseudo-modes kept (default: the model's ``[solver] modes``);
@@ -90,10 +112,14 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
     (eq. 10 with the contact set of eq. 18), so the time-varying rocking moments
     at the gear centres are kept too; its fluctuation is written as a few
     components a_r(t) [B_r] (a proper orthogonal decomposition, exact to 1e-9).
+    ``"auto"`` (default) is :func:`default_linearisation` of the model.
     """
-    if linearisation not in ("averaged", "cells"):
-        raise InputError(f"linearisation must be 'averaged' or 'cells', got {linearisation!r}", "linearisation")
+    if linearisation not in ("averaged", "cells", "auto"):
+        raise InputError(f"linearisation must be 'auto', 'averaged' or 'cells', got {linearisation!r}",
+                         "linearisation")
     system = assemble(model)
+    if linearisation == "auto":
+        linearisation = default_linearisation(system)
     key = ("reduced", modes, reduced, None if damping is None else tuple(np.atleast_1d(damping)),
            selection, contact, linearisation)
     return system.memo(key, lambda: _reduce(system, modes, reduced, damping, selection, contact, linearisation))

@@ -40,8 +40,9 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     (False: every elastic mode, eq. 14), ``damping`` (modal factor(s)) and
     ``selection`` shape the problem, and ``linearisation`` ("averaged": the paper's
     Δk_s(t) V_ms V_msᵀ of eq. 14–17; "cells": the full quasi-static cell stiffness
-    Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments); all other options go
-    to the solver.
+    Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments; "auto", the default:
+    "cells" for helical meshes and lead/misalignment deviations, see
+    ``analysis.reduction.default_linearisation``); all other options go to the solver.
     """
     model = load(model)
     speeds = speeds_array(speed, model)

@@ -20,8 +20,8 @@ import gearframe as gf
 def test_cells_linearisation_matches_newmark_contact(name, speeds):
     nm = gf.run(name, speeds, solver="newmark")
     assert not nm.contact_loss.values.any()  # the per-cell equation is then linear
-    cells = gf.run(name, speeds, linearisation="cells")
-    averaged = gf.run(name, speeds)
+    cells = gf.run(name, speeds)  # the default on helical units
+    averaged = gf.run(name, speeds, linearisation="averaged")
     err_cells = np.abs(cells.sf_te / nm.sf_te - 1).max()
     err_avg = np.abs(averaged.sf_te / nm.sf_te - 1).max()
     assert float(err_cells) < 0.015
@@ -29,10 +29,22 @@ def test_cells_linearisation_matches_newmark_contact(name, speeds):
     assert cells.attrs["linearisation"] == "cells" and averaged.attrs["linearisation"] == "averaged"
 
 
+@pytest.mark.parametrize("name, expected", [("single_stage_spur", "averaged"), ("type_b_spur_pitch_errors", "averaged"),
+                                            ("single_stage_spur_long_relief", "averaged"),
+                                            ("single_stage_spur_misaligned", "cells"), ("single_stage_helical", "cells"),
+                                            ("type_a_helical", "cells")])
+def test_default_linearisation(name, expected):
+    from gearframe.analysis.reduction import default_linearisation
+    from gearframe.system.assemble import assemble
+
+    assert default_linearisation(assemble(gf.load(name))) == expected
+
+
 def test_cells_equals_averaged_for_spur_single_stage_to_a_few_percent():
     """Spur teeth: the structure vector varies only through η (tilts); both linearisations are close."""
     sp = [300.0, 700.0, 1200.0]
     a = gf.run("single_stage_spur", sp)
+    assert a.attrs["linearisation"] == "averaged"  # the default on spur teeth without lead deviations
     c = gf.run("single_stage_spur", sp, linearisation="cells")
     assert float(np.abs(c.sf_te / a.sf_te - 1).max()) < 0.06
 
