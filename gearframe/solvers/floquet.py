@@ -27,6 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .problem import ParametricProblem
+from .spectral import mesh_subspace
 
 
 @dataclass(frozen=True)
@@ -261,7 +262,15 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
             proj = g @ top  # (P, S, 2n): g_sᵀ · top
             proj *= coef[:, :, j, None]
             bot += gmT @ proj
-    else:  # general symmetric G_s: one dense n×n product per step and speed
+    elif (sub := mesh_subspace(p0.mesh_matrices, p0.stiffness_variation)) is not None and sub[0].shape[1] < n:
+        # low rank (e.g. the per-cell linearisation, 2 directions per mesh): ΔK = Q_L K̃(t) Q_Rᵀ
+        QL, QR, B = sub
+        QLm = QL / m[:, None]  # M⁻¹ Q_L
+        Kt = np.tensordot(dk_mid.T, B, axes=(1, 0))  # (N, q, q')
+        for j in range(N):
+            top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
+            bot += scale * (QLm @ (Kt[j] @ (QR.T @ top)))
+    else:  # general G_s: one dense n×n product per step and speed
         GM = p0.mesh_matrices / m[None, :, None]
         for j in range(N):
             top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot

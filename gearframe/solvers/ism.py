@@ -56,7 +56,15 @@ from .common import PeriodicSolver, check_problem, contact_info
 from .floquet import floquet_batch
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
-from .spectral import ConvolutionProduct, FFTProduct, energy_filter, spectrum, synthesis, weights
+from .spectral import (
+    ConvolutionProduct,
+    FFTProduct,
+    energy_filter,
+    mesh_subspace,
+    spectrum,
+    synthesis,
+    weights,
+)
 
 #: an iterate whose mean square grows by this factor over the initial one is divergent
 _DIVERGENCE = 1e8
@@ -71,37 +79,6 @@ def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndar
     dF = np.stack([f - h[1] for h in hist], axis=1)
     gamma, *_ = np.linalg.lstsq(dF, f, rcond=1e-12)
     return x + beta * f - (dX + beta * dF) @ gamma
-
-
-def _mesh_subspace(G: np.ndarray, dk: np.ndarray, rtol: float = 1e-6) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """ΔK(t) = Σ_s Δk_s(t) G_s = Q_L [Σ_s Δk_s(t) B_s] Q_Rᵀ with orthonormal Q_L (n, q), Q_R (n, q').
-
-    Q_L and Q_R span the column and row spaces of ΔK(t) over all samples t: the left
-    singular vectors of [M_1 … M_S], M_j = Σ_s W_sj G_s with W Wᵀ = Δk Δkᵀ (so that
-    Σ_j M_j M_jᵀ = Σ_t ΔK ΔKᵀ; likewise for the rows), whose singular values exceed
-    ``rtol`` × the largest: ΔK(t) is kept to ``rtol`` (RMS over the period). The paper's mesh matrices are rank one
-    (Δk_s V_ms V_msᵀ): q = S. In the per-cell model V_i = V_0 + z_i V_1 (the lever arm
-    of a cell about the gear centres varies only across the face), so its many POD
-    components span 2 directions per mesh (the catalog's next singular values are
-    1e-7–1e-10 of the largest: round-off of the 12-dof POD, dropped at ``rtol`` = 1e-6,
-    which moves the response by ~1e-7 of its parametric part). None when ΔK vanishes.
-    """
-    lam, U = np.linalg.eigh(dk @ dk.T)  # Δk Δkᵀ = U Λ Uᵀ
-    W = U * np.sqrt(np.clip(lam, 0.0, None))  # Σ_t ΔK ΔKᵀ = Σ_j M_j M_jᵀ with M_j = Σ_s W_sj G_s
-    M = np.tensordot(W, G, axes=(0, 0))  # (S, n, n)
-
-    def basis(C: np.ndarray) -> np.ndarray:
-        u, sv, _ = np.linalg.svd(C, full_matrices=False)
-        if sv.size == 0 or not sv[0] > 0:
-            return u[:, :0]
-        return u[:, : int(np.count_nonzero(sv > rtol * sv[0]))]
-
-    QL = basis(np.concatenate(list(M), axis=1))
-    QR = basis(np.concatenate([m.T for m in M], axis=1))
-    if QL.shape[1] == 0 or QR.shape[1] == 0:
-        return None
-    B = QL.T @ G @ QR  # (S, q, q')
-    return QL, QR, B
 
 
 class _ReducedMap:
@@ -221,7 +198,7 @@ class IterativeSpectralMethod(PeriodicSolver):
         G2 = mf.G.reshape(-1, mf.G.shape[-1]).astype(complex) if S else None
         P = len(problems)
         # reduced iteration on the mesh coordinates when the G_s share a small subspace
-        sub = _mesh_subspace(mf.G, p0.stiffness_variation) if (S and thr <= 0 and isinstance(product, FFTProduct)) else None
+        sub = mesh_subspace(mf.G, p0.stiffness_variation) if (S and thr <= 0 and isinstance(product, FFTProduct)) else None
         if sub is not None and max(sub[0].shape[1], sub[1].shape[1]) >= mf.G.shape[1]:
             sub = None  # no smaller subspace: iterate on the modes
 

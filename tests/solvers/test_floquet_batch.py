@@ -11,15 +11,20 @@ from gearframe.solvers.floquet import floquet, floquet_batch
 from gearframe.solvers.problem import ParametricProblem
 
 
-def _modal_problem(rank_one: bool, N: int = 128) -> ParametricProblem:
-    """4 modes, two meshes, Δk with three harmonics; G_s rank one (V Vᵀ) or full symmetric."""
+def _modal_problem(rank_one: bool | str, N: int = 128, n: int = 4) -> ParametricProblem:
+    """n modes, two meshes, Δk with three harmonics; G_s rank one (V Vᵀ), full symmetric, or
+    ``"rank_two"``: V₀V₀ᵀ + V₁V₁ᵀ-type matrices spanning 3 of the n modal directions."""
     rng = np.random.default_rng(7)
-    n = 4
-    w = 2 * np.pi * np.array([300.0, 520.0, 900.0, 1400.0])
+    w = 2 * np.pi * np.array([300.0, 520.0, 900.0, 1400.0, 1900.0, 2500.0])[:n]
     t = np.arange(N) / N
     dk = np.array([0.25 * np.cos(2 * np.pi * t) + 0.1 * np.sin(4 * np.pi * t) + 0.05 * np.cos(6 * np.pi * t),
                    0.2 * np.sin(2 * np.pi * t + 0.3)]) * 1.0
-    if rank_one:  # mesh 0 strongly modulates mode 0 (ε ≈ 0.25 of its stiffness)
+    if rank_one == "rank_two":
+        V = rng.normal(size=(3, n)) * 0.3 * w[None, :]
+        V[0, 0] = w[0]
+        G = np.stack([np.outer(V[0], V[0]) + 0.3 * np.outer(V[1], V[1]),
+                      np.outer(V[1], V[1]) - 0.2 * (np.outer(V[1], V[2]) + np.outer(V[2], V[1]))])
+    elif rank_one:  # mesh 0 strongly modulates mode 0 (ε ≈ 0.25 of its stiffness)
         g = np.array([[1.0, 0.3, 0.2, 0.1], rng.normal(size=n) * 0.3]) * w[None, :]
         G = np.einsum("si,sj->sij", g, g)
     else:
@@ -29,9 +34,9 @@ def _modal_problem(rank_one: bool, N: int = 128) -> ParametricProblem:
                              mesh_matrices=G, stiffness_variation=dk, force=np.zeros((n, N)), period=1 / 250.0)
 
 
-@pytest.mark.parametrize("rank_one", [True, False])
-def test_batch_equals_single_problem_monodromy(rank_one):
-    p = _modal_problem(rank_one)
+@pytest.mark.parametrize("rank_one, n", [(True, 4), (False, 4), ("rank_two", 6)])
+def test_batch_equals_single_problem_monodromy(rank_one, n):
+    p = _modal_problem(rank_one, n=n)
     problems = [dataclasses.replace(p, period=T) for T in (1 / 150.0, 1 / 250.0, 1 / 610.0, 1 / 1200.0)]
     batch = floquet_batch(problems)
     for q, b in zip(problems, batch):
