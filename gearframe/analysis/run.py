@@ -127,7 +127,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
     orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions
-    max_order = 10 * max(me.order for me in system.meshes)  # n_f = 10 (§4.3)
+    max_order = 10 * max(me.order for me in system.meshes)  # output range (the paper's n_f = 10, §4.3)
     keep = orders_all <= max_order + 1e-9
     orders = orders_all[keep]
     spectrum = spec_full[..., keep]

@@ -164,7 +164,7 @@ def coarse_stiffness_variation(problem: ParametricProblem, samples_per_mesh_peri
 
     The stability of the homogeneous problem is governed by the low harmonics of
     Δk (the principal and combination resonances at 2ω/k); the ISM keeps at most
-    n_f = 10 mesh harmonics anyway. 32 samples per mesh period resolve 16
+    n_f = 10 mesh harmonics in the paper. 32 samples per mesh period resolve 16
     harmonics, and cut the monodromy products by the same factor as the samples.
     """
     p = problem

@@ -65,3 +65,19 @@ def test_a_solver_that_breaks_its_contract_raises_solver_error():
 
     with pytest.raises(gf.SolverError, match=r"test_broken.*shape \(1, 3\)"):
         gf.run("single_stage_spur", [100.0], solver=Broken, modes=4)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["single_stage_spur", "single_stage_helical", "type_b_helical"])
+def test_default_run_matches_contact_newmark_at_8_speeds(name):
+    """Default ``gf.run`` (auto linearisation, unfiltered ISM) vs Newmark with contact, 200–1600 rad/s.
+
+    Tolerance 3 % on SF(TE) wherever Newmark keeps contact (none of these loses it).
+    Measured: 1.3 % (spur, averaged V_ms), 0.5 % and 0.7 % (helical, per-cell model);
+    the paper's averaged V_ms is 7.5 % and 37 % off on the two helical units.
+    """
+    speeds = np.linspace(200.0, 1600.0, 8)
+    nm = gf.run(name, speeds, solver="newmark")
+    assert not nm.contact_loss.values.any()
+    ds = gf.run(name, speeds)
+    assert float(np.abs(ds.sf_te / nm.sf_te - 1).max()) < 0.03
