@@ -163,8 +163,8 @@ def coarse_stiffness_variation(problem: ParametricProblem, samples_per_mesh_peri
     """Δk_s(t) resampled (Fourier, periodic) to ``samples_per_mesh_period`` on the fastest mesh.
 
     The stability of the homogeneous problem is governed by the low harmonics of
-    Δk (the principal and combination resonances at 2ω/k); the ISM keeps at most
-    n_f = 10 mesh harmonics in the paper. 32 samples per mesh period resolve 16
+    Δk (the principal and combination resonances at 2ω/k); the paper's ISM keeps
+    n_f = 10 mesh harmonics. 32 samples per mesh period resolve 16
     harmonics, and cut the monodromy products by the same factor as the samples.
     """
     p = problem

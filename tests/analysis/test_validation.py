@@ -97,8 +97,8 @@ def test_helical_ism_vs_linear_and_contact_newmark():
     450 rad/s (reported in docs/validation.md).
     """
     speeds = [300.0, 600.0, 900.0, 1200.0, 1500.0]
-    a = gf.run("single_stage_helical", speeds)
-    lin = gf.run("single_stage_helical", speeds, solver="newmark", contact=False)
+    a = gf.run("single_stage_helical", speeds, linearisation="averaged")  # the paper's model, not the default
+    lin = gf.run("single_stage_helical", speeds, solver="newmark", contact=False, linearisation="averaged")
     nl = gf.run("single_stage_helical", speeds, solver="newmark")
     assert np.abs(_rel(a.sf_te, lin.sf_te)).max() < 0.01
     assert np.abs(_rel(a.sf_te, nl.sf_te)).max() < 0.10
@@ -133,24 +133,60 @@ def test_low_speed_limit_is_quasi_static_te(name):
     """§3.3: as speed → 0 the ISM DTE tends to the quasi-static TE under load.
 
     Reference: ``te_under_load`` of the quasi-static contact analysis. Measure: the
-    first 5 mesh harmonics, max |DTE_h − TE_h| / |TE_1|. Tolerances: 3 % with the
-    default energy filter when the f_max cut (n_f = 10 mesh harmonics) is lifted,
-    0.5 % unfiltered. (With the paper's n_f = 10 the truncated rectangular Δk
-    spectrum of spur gears leaves 2.2–3.7 %: see docs/validation.md.)
+    first 5 mesh harmonics, max |DTE_h − TE_h| / |TE_1|. Tolerances: 0.5 % with the
+    defaults (no energy filter, no f_max cut; measured ≤ 0.42 %), 3 % with a 0.1 %
+    energy filter. (With the paper's n_f = 10 the truncated rectangular Δk
+    spectrum of spur gears leaves 2.2–3.5 %: see docs/validation.md §0.2.)
+
+    The DTE of the datasets is V̂_ms·X (eq. 8's averaged vector); ``te_under_load`` is the
+    stiffness-weighted approach Σ k H V_i·X / Σ k H. The two coincide at low speed for the
+    paper's averaged linearisation, which is therefore used here on every unit; the
+    per-cell model (the default on helical units) is checked in its own measure below.
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        filt = gf.run(name, [0.01], n_f=1000)
-        unfilt = gf.run(name, [0.01], n_f=1000, energy_threshold=0.0)
+        default = gf.run(name, [0.01], linearisation="averaged")
+        filt = gf.run(name, [0.01], energy_threshold=0.001, linearisation="averaged")
+    assert _harmonic_error(default).max() < 0.005
     assert _harmonic_error(filt).max() < 0.03
-    assert _harmonic_error(unfilt).max() < 0.005
+
+
+@pytest.mark.parametrize("name, tol", [("single_stage_helical", 0.001), ("type_b_helical", 0.005),
+                                       ("single_stage_spur_misaligned", 0.002)])
+def test_low_speed_limit_cells_model_is_the_contact_solution(name, tol):
+    """§3.3 for ``linearisation="cells"``: at 0.01 rad/s its X is the quasi-static contact solution.
+
+    Measure: the stiffness-weighted approach Σ_i k_i H_i V_i·X / Σ_i k_i H_i (the definition of
+    ``te_under_load``) of the ISM response, first 5 mesh harmonics, relative to |TE_1|.
+    Measured 0.002 %, 0.25 % and 0.08 %; the averaged model is 8.3 %, 34 % and 4.1 % off in
+    this measure (its V̂_ms·X matches instead: the average hides the rocking).
+    """
+    from gearframe.analysis.problem import builder
+    from gearframe.solvers import get
+
+    errs = {}
+    for lin in ("cells", "averaged"):
+        b = builder(gf.load(name), linearisation=lin)
+        sol = get("ism").solve(b.at_speed(0.01), stability=False)
+        X = b.mean.static[:, None] + b.basis @ sol.response
+        worst = 0.0
+        for me, e in zip(b.system.meshes, b.mean.excitations.meshes):
+            kH = e.cell_stiffness * e.in_contact
+            te_w = (kH * np.einsum("jck,kj->jc", e.cell_vectors, X[me.dofs])).sum(1) / kH.sum(1)
+            q, d = np.fft.rfft(e.te_under_load), np.fft.rfft(te_w)
+            k = int(round(me.order * b.period_revs))
+            idx = [k * h for h in range(1, 6) if k * h < q.size]
+            worst = max(worst, float(np.abs(d[idx] - q[idx]).max() / np.abs(q[k])))
+        errs[lin] = worst
+    assert errs["cells"] < tol
+    assert errs["averaged"] > 0.03
 
 
 # ------------------------------------------------ Figures 15 and 17 (§5.2)
 
 
 def test_filter_levels_agree():
-    """Figure 17: energy_threshold 0.01 (the paper's level) vs 0.001 (default), SF(TE) within 5 %.
+    """Figure 17: energy_threshold 0.01 (the paper's level) vs 0.001, SF(TE) within 5 %.
 
     Multi-harmonic excitation: short tip reliefs and pinion pitch errors (Figure 13 cases).
     """
