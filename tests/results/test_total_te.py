@@ -43,16 +43,21 @@ def test_low_speed_total_te_is_the_quasi_static_approach():
     Reference: the quasi-static contact solution. sf_te_total within 0.5 % (measured
     0.05 % / 0.2 % on the two stages); the order-1 line (the pinion's pitch-error wave,
     which sf_te does not see quasi-statically) within 0.5 % of its quasi-static amplitude.
+    With the paper's averaged linearisation, whose DTE (V̂_ms·X) tends to te_under_load;
+    the default per-cell model is 1.1 % / 0.5 % off in this measure (docs/validation.md §0.2).
     """
     _, raw = _type_b_helical_pitch_errors()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ds = gf.run(raw, [0.01])
+        ds = gf.run(raw, [0.01], linearisation="averaged")
+        cells = gf.run(raw, [0.01])
+    assert cells.attrs["linearisation"] == "cells"
     ref = _qs_approach(ds)
     N = ref.shape[-1]
     c = np.fft.rfft(ref, axis=-1) / N * 2
     sf_ref = np.sqrt(np.sum(np.abs(c[:, 1:]) ** 2, axis=-1))
     np.testing.assert_allclose(ds.sf_te_total.values[0], sf_ref, rtol=5e-3)
+    np.testing.assert_allclose(cells.sf_te_total.values[0], sf_ref, rtol=0.02)
     o1 = int(np.argmin(np.abs(ds.order.values - 1.0)))
     k1 = int(round(ds.attrs["base_period_revolutions"]))
     amp = np.abs(ds.te_total_spectrum.values[0, 0, o1])
