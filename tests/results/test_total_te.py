@@ -87,12 +87,13 @@ def test_paper_pitch_error_claims_type_b_helical():
     Paper: pitch errors "increase the average transmission error levels but do not
     introduce any additional critical tooth frequencies", and "amplifications at major
     critical speeds (with respect to quasi-static transmission error levels) are lower".
-    Measured on 22 speeds (with the defaults): speed-averaged SF(te_total) 2.1 × the
-    errorless level; peaks at the same speeds (543 and 970 rad/s, ±2 rad/s);
-    amplification peak / low-speed 2.10 → 1.27. The *mean* of te_total does not move
-    (a pitch error does not change the mean mesh compliance under the same load; the
-    mean DTE moves by the mean of e*). On sf_te the level hardly changes (+3 %):
-    the claims hold for the total TE, not for the mesh deflection.
+    Measured (defaults, per-cell model; 63 speeds in docs/validation.md §0.3): speed-averaged
+    SF(te_total) 2.0 × the errorless level; peaks 529/971 rad/s errorless, 531/972 with
+    errors (a minor errorless peak at 304 rad/s sinks below the kinematic floor: no
+    peak is added); amplification major peak / low-speed 2.21 → 1.33. The *mean* of
+    te_total does not move (a pitch error does not change the mean mesh compliance under
+    the same load; the mean DTE moves by the mean of e*). On sf_te the level hardly
+    changes (+3 %): the claims hold for the total TE, not for the mesh deflection.
     """
     base, raw = _type_b_helical_pitch_errors()
     speeds = np.r_[50.0, 300.0, np.arange(500.0, 601.0, 20.0), 750.0, np.arange(900.0, 1041.0, 20.0), 1300.0, 1600.0]
@@ -102,17 +103,21 @@ def test_paper_pitch_error_claims_type_b_helical():
     s1 = dict(mesh=0)
     level_a = float(a.sf_te_total.isel(**s1).mean())
     level_b = float(b.sf_te_total.isel(**s1).mean())
-    assert level_b > 1.5 * level_a  # "average TE levels" up (measured ×2.1)
+    assert level_b > 1.5 * level_a  # "average TE levels" up (measured ×2.0)
     assert float(b.sf_te.isel(**s1).mean()) < 1.1 * float(a.sf_te.isel(**s1).mean())  # but not the DTE's
-    pa = find_critical_speeds(a.isel(**s1), "sf_te_total", prominence=0.05, max_peaks=3)
-    pb = find_critical_speeds(b.isel(**s1), "sf_te_total", prominence=0.05, max_peaks=3)
-    assert int(pa.n_peaks) == int(pb.n_peaks) >= 2  # no additional critical speed
-    np.testing.assert_allclose(pb.critical_speed.values[: int(pb.n_peaks)],
-                               pa.critical_speed.values[: int(pa.n_peaks)], rtol=0.01)
-    major_a, major_b = float(pa.amplitude.max()), float(pb.amplitude.max())
+    pa = find_critical_speeds(a.isel(**s1), "sf_te_total", prominence=0.05, max_peaks=4)
+    pb = find_critical_speeds(b.isel(**s1), "sf_te_total", prominence=0.05, max_peaks=4)
+    ca = pa.critical_speed.values[: int(pa.n_peaks)]
+    cb = pb.critical_speed.values[: int(pb.n_peaks)]
+    assert cb.size >= 2
+    for c in cb:  # no additional critical speed: every peak with errors is an errorless one
+        assert np.abs(ca / c - 1).min() < 0.01, (ca, cb)
+    ia, ib = int(np.nanargmax(pa.amplitude.values)), int(np.nanargmax(pb.amplitude.values))
+    assert pb.critical_speed.values[ib] == pytest.approx(pa.critical_speed.values[ia], rel=0.01)  # same major peak
+    major_a, major_b = float(pa.amplitude.values[ia]), float(pb.amplitude.values[ib])
     amp_a = major_a / float(a.sf_te_total.isel(**s1, speed=0))
     amp_b = major_b / float(b.sf_te_total.isel(**s1, speed=0))
-    assert amp_a > 1.8 and amp_b < 0.8 * amp_a  # lower amplification (measured 2.10 → 1.27)
+    assert amp_a > 1.8 and amp_b < 0.8 * amp_a  # lower amplification (measured 2.21 → 1.33)
     mean_a = float(a.te_total.isel(**s1, speed=0).mean())
     mean_b = float(b.te_total.isel(**s1, speed=0).mean())
     assert mean_b == pytest.approx(mean_a, rel=1e-3)
