@@ -161,12 +161,12 @@ def test_low_speed_limit_cells_model_is_the_contact_solution(name, tol):
     Measured 0.002 %, 0.25 % and 0.08 %; the averaged model is 8.3 %, 34 % and 4.1 % off in
     this measure (its V̂_ms·X matches instead: the average hides the rocking).
     """
-    from gearframe.analysis.problem import builder
+    from gearframe.analysis.reduction import reduced_system
     from gearframe.solvers import get
 
     errs = {}
     for lin in ("cells", "averaged"):
-        b = builder(gf.load(name), linearisation=lin)
+        b = reduced_system(gf.load(name), linearisation=lin)
         sol = get("ism").solve(b.at_speed(0.01), stability=False)
         X = b.mean.static[:, None] + b.basis @ sol.response
         worst = 0.0
@@ -174,7 +174,7 @@ def test_low_speed_limit_cells_model_is_the_contact_solution(name, tol):
             kH = e.cell_stiffness * e.in_contact
             te_w = (kH * np.einsum("jck,kj->jc", e.cell_vectors, X[me.dofs])).sum(1) / kH.sum(1)
             q, d = np.fft.rfft(e.te_under_load), np.fft.rfft(te_w)
-            k = int(round(me.order * b.period_revs))
+            k = int(round(me.order * b.base_period_revolutions))
             idx = [k * h for h in range(1, 6) if k * h < q.size]
             worst = max(worst, float(np.abs(d[idx] - q[idx]).max() / np.abs(q[k])))
         errs[lin] = worst
