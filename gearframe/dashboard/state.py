@@ -87,8 +87,9 @@ class ExplorerState(param.Parameterized):
     file = param.String(default=None, allow_None=True, doc="model file to preload (path)")
 
     solver = param.Selector(default=_default_solver(), objects=_solver_names(), doc="an installed solver plugin")
-    linearisation = param.Selector(default="averaged", objects=["averaged", "cells"],
-                                   doc="ISM mesh model: the paper's averaged V_ms, or the full cell stiffness")
+    linearisation = param.Selector(default="auto", objects=["auto", "averaged", "cells"],
+                                   doc="ISM mesh model: gf.run's default ('auto': cells on helical / lead "
+                                       "deviations), the paper's averaged V_ms, or the full cell stiffness")
     speed_range = param.Range(default=(50.0, 1600.0), bounds=(1.0, 6000.0), doc="driver speed range [rad/s]")
     speed_count = param.Integer(default=24, bounds=(1, 500), doc="number of speeds")
     modes = param.Integer(default=25, bounds=(1, 300), doc="retained modes (pseudo-modal reduction)")
