@@ -124,3 +124,14 @@ def test_paper_pitch_error_claims_type_b_helical():
     e_mean = float(b.te_no_load.isel(**s1).mean())
     assert float(b.dte.isel(**s1, speed=0).mean()) - float(a.dte.isel(**s1, speed=0).mean()) == pytest.approx(
         e_mean, rel=0.02)
+
+
+def test_sweep_carries_the_total_te_variables():
+    """gf.sweep holds sf_te_total and te_total_spectrum (units, long names), equal to gf.run's."""
+    speeds = [300.0, 700.0, 1100.0]
+    sw = gf.sweep("single_stage_spur_pitch_errors", speeds, speed_chunk=2).compute()
+    ds = gf.run("single_stage_spur_pitch_errors", speeds)
+    for v in ("sf_te_total", "te_total_spectrum"):
+        assert sw[v].attrs["units"] == "m" and sw[v].attrs.get("long_name")
+        np.testing.assert_allclose(sw[v].values, ds[v].values, rtol=1e-12, atol=1e-18)
+    assert sw.te_total_spectrum.dims == ("speed", "mesh", "order")
