@@ -73,24 +73,20 @@ def _damping(spec, n_modes: int, override) -> np.ndarray:
     return z[:n_modes]
 
 
-#: deviations whose normal deviation does not vary across the face width (or is purely kinematic):
-#: with spur teeth the averaged structure vector of eq. 8 is then close to the cells' (docs/validation.md §0.4)
-_FACE_UNIFORM_DEVIATIONS = ("pitch_error", "tip_relief", "eccentricity")
-
-
 def default_linearisation(system: System) -> str:
     """``"cells"`` where the paper's averaged V_ms is measurably off, else ``"averaged"``.
 
     The average misses the rocking moments of a centre of pressure that moves across
     the face: helical meshes (contact lines sweep the width), lead crowning,
-    misalignment, flank topographies and any plugin deviation not known to be
-    uniform across the face. Spur meshes with profile/pitch deviations keep the
-    paper's model (the two agree with contact Newmark to its time-step error there).
+    misalignment, flank topographies and any deviation plugin that does not declare
+    ``uniform_across_face``. Spur meshes whose deviations all do (pitch errors, tip
+    reliefs, eccentricities) keep the paper's model (the two agree with contact
+    Newmark to its time-step error there, docs/validation.md §0.4).
     """
     for me in system.meshes:
         if abs(float(me.pair.base_helix_angle)) > 1e-9:
             return "cells"
-        if any(getattr(d, "name", "") not in _FACE_UNIFORM_DEVIATIONS for d in me.deviations):
+        if not all(getattr(d, "uniform_across_face", False) for d in me.deviations):
             return "cells"
     return "averaged"
 

@@ -34,6 +34,7 @@ class Eccentricity(DeviationModel):
     description: ClassVar[str] = "rotating eccentricity of a member (magnitude, angular position)"
     example: ClassVar[dict[str, Any]] = {"member": "pinion", "magnitude": "20 um", "angle": "0 deg"}
     needs_flank_geometry: ClassVar[bool] = False  # the base circle is enough
+    uniform_across_face: ClassVar[bool] = True  # a rigid shift of each tooth / of the member
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER_ONE,
         "magnitude": Param(unit="m", required=True, doc="eccentricity E", minimum=0.0),

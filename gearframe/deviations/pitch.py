@@ -45,6 +45,7 @@ class PitchError(DeviationModel):
     name: ClassVar[str] = "pitch_error"
     description: ClassVar[str] = "per-tooth pitch errors (single or cumulative) of one member"
     needs_flank_geometry: ClassVar[bool] = False  # the teeth count is enough
+    uniform_across_face: ClassVar[bool] = True  # a rigid shift of each tooth / of the member
     parameters: ClassVar[dict[str, Param]] = {
         "member": MEMBER_ONE,
         "values": Param(

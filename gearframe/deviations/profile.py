@@ -26,6 +26,7 @@ class TipRelief(DeviationModel):
     """
 
     name: ClassVar[str] = "tip_relief"
+    uniform_across_face: ClassVar[bool] = True  # a profile modification, the same on every slice
     description: ClassVar[str] = "linear or parabolic tip relief (depth, extent of the active profile)"
     example: ClassVar[dict[str, Any]] = {"member": "both", "depth": "20 um", "extent": 0.2, "shape": "linear"}
     reserved: ClassVar[tuple[str, ...]] = ("model",)

@@ -164,7 +164,10 @@ class DeviationModel(Plugin):
     - :meth:`periods` ``(pair)`` — the member rotations the deviation repeats on;
     - :meth:`inertial_force` ``(pair, member)`` — a speed² inertial load (eq. 11–13);
     - :attr:`needs_flank_geometry` — False if the deviation works for gears
-      given only by their circles (checked at load time).
+      given only by their circles (checked at load time);
+    - :attr:`uniform_across_face` — True if e(M_i) does not vary across the
+      face width (profile or pitch deviations): spur meshes with only such
+      deviations keep the paper's averaged linearisation by default.
 
     ``reserved`` holds ``model`` (the plugin name).
     """
@@ -172,6 +175,8 @@ class DeviationModel(Plugin):
     reserved: ClassVar[tuple[str, ...]] = ("model",)
     #: whether the deviation needs the gears' flank geometry (module, teeth, …)
     needs_flank_geometry: ClassVar[bool] = True
+    #: whether e(M_i) is the same across the face width (``linearisation="auto"`` reads it)
+    uniform_across_face: ClassVar[bool] = False
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
