@@ -62,7 +62,7 @@ def test_no_separation_equals_hill_and_ism() -> None:
     H = s.info["harmonics"]
     ref = hill_response(lin, H)
     assert np.abs(s.response - ref).max() < 1e-8 * np.abs(ref).max()
-    ism = get("ism").solve(lin, energy_threshold=0, tolerance=1e-13, max_iterations=2000, acceleration="anderson")
+    ism = get("ism").solve(lin, energy_threshold=0, n_f=H, tolerance=1e-13, max_iterations=2000, acceleration="anderson")
     assert ism.converged and ism.info["harmonics"] == H
     assert np.abs(s.response - ism.response).max() < 1e-8 * np.abs(ref).max()
     assert s.stable is True and ism.stable is True
