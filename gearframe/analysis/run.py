@@ -10,6 +10,7 @@ import xarray as xr
 from ..errors import InputError
 from ..model import load
 from ..results.descriptions import describe
+from ..results.postprocess import total_te
 from ..units import to_si_array, unit_attrs
 from .options import BUILD_OPTIONS, split_options
 
@@ -39,8 +40,9 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     (False: every elastic mode, eq. 14), ``damping`` (modal factor(s)) and
     ``selection`` shape the problem, and ``linearisation`` ("averaged": the paper's
     Δk_s(t) V_ms V_msᵀ of eq. 14–17; "cells": the full quasi-static cell stiffness
-    Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments); all other options go
-    to the solver.
+    Σ_i k_si H(Δso) V_i V_iᵀ, which keeps the rocking moments; "auto", the default:
+    "cells" for helical meshes and lead/misalignment deviations, see
+    ``analysis.reduction.default_linearisation``); all other options go to the solver.
     """
     model = load(model)
     from ..model.options import check_run
@@ -128,7 +130,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
     orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions
-    max_order = 10 * max(me.order for me in system.meshes)  # n_f = 10 (§4.3)
+    max_order = 10 * max(me.order for me in system.meshes)  # output range (the paper's n_f = 10, §4.3)
     keep = orders_all <= max_order + 1e-9
     orders = orders_all[keep]
     spectrum = spec_full[..., keep]
@@ -197,4 +199,4 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "base_period_revolutions": float(b.base_period_revolutions),
         },
     )
-    return describe(ds)
+    return describe(ds.assign(total_te(ds)))

@@ -27,6 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .problem import ParametricProblem
+from .spectral import mesh_subspace
 
 
 @dataclass(frozen=True)
@@ -162,8 +163,8 @@ def coarse_stiffness_variation(problem: ParametricProblem, samples_per_mesh_peri
     """Δk_s(t) resampled (Fourier, periodic) to ``samples_per_mesh_period`` on the fastest mesh.
 
     The stability of the homogeneous problem is governed by the low harmonics of
-    Δk (the principal and combination resonances at 2ω/k); the ISM keeps at most
-    n_f = 10 mesh harmonics anyway. 32 samples per mesh period resolve 16
+    Δk (the principal and combination resonances at 2ω/k); the paper's ISM keeps
+    n_f = 10 mesh harmonics. 32 samples per mesh period resolve 16
     harmonics, and cut the monodromy products by the same factor as the samples.
     """
     p = problem
@@ -261,7 +262,15 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
             proj = g @ top  # (P, S, 2n): g_sᵀ · top
             proj *= coef[:, :, j, None]
             bot += gmT @ proj
-    else:  # general symmetric G_s: one dense n×n product per step and speed
+    elif (sub := mesh_subspace(p0.mesh_matrices, p0.stiffness_variation)) is not None and sub[0].shape[1] < n:
+        # low rank (e.g. the per-cell linearisation, 2 directions per mesh): ΔK = Q_L K̃(t) Q_Rᵀ
+        QL, QR, B = sub
+        QLm = QL / m[:, None]  # M⁻¹ Q_L
+        Kt = np.tensordot(dk_mid.T, B, axes=(1, 0))  # (N, q, q')
+        for j in range(N):
+            top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot
+            bot += scale * (QLm @ (Kt[j] @ (QR.T @ top)))
+    else:  # general G_s: one dense n×n product per step and speed
         GM = p0.mesh_matrices / m[None, :, None]
         for j in range(N):
             top, bot = q11 * top + q12 * bot, q21 * top + q22 * bot

@@ -10,11 +10,20 @@ is written on the discrete spectrum of the base period (harmonics ω_k = kΩ,
 
 with T_α(ω) = 1 / (k_α − ω² m_α + j ω c_α) (our spectra use e^{+jωt}, the
 paper's eq. 24 the conjugate convention), until R_α = |ED_α⁽ᴸ⁾ − ED_α⁽ᴸ⁻¹⁾| /
-ED_α⁽ᴸ⁻¹⁾ < ε for every mode (29). The spectra are filtered (§4.3): components
-above f_max = n_f × max mesh frequency are dropped, and so are components whose
-share of a signal's energy is below ``energy_threshold`` (initial excitation
-spectra and every iterate). The products of convolution are the finite sums
-(30)–(32) over retained components, or zero-padded FFTs (same numbers).
+ED_α⁽ᴸ⁻¹⁾ < ε for every mode (29). The paper filters the spectra (§4.3):
+components above f_max = n_f × max mesh frequency (n_f = 10) are dropped, and so
+are components whose share of a signal's energy is below a threshold (1 %),
+on the initial excitation spectra and on every iterate. Both filters are
+options here and **off by default** (``n_f = 0``: every harmonic the samples
+resolve; ``energy_threshold = 0``): with the FFT product they save no time,
+and they cost accuracy — the 10-harmonic cut leaves 2–3.5 % of the
+fundamental at the low-speed quasi-static limit of spur units, and a 0.1 %
+threshold already moves the catalog DTEs by 3–27 % of their fluctuation
+(docs/validation.md §5–6). With the threshold on, a share is taken of the
+signal's fluctuating energy (the static mean excluded), per signal: each
+(speed, mode) spectrum and each Δk_s separately. The products of convolution
+are the finite sums (30)–(32) over retained components, or zero-padded FFTs
+(same numbers; low-rank mesh matrices are applied per rank component).
 
 Modal form: when M and K are not diagonal, the problem is projected on the
 modes of K φ = ω² M φ and the damping is reduced to the diagonal of Φᵀ C Φ
@@ -39,6 +48,7 @@ from collections.abc import Sequence
 from typing import Any, ClassVar
 
 import numpy as np
+import scipy.fft as sfft
 
 from ..errors import InputError
 from ..plugins.base import Param, Solution
@@ -46,7 +56,15 @@ from .common import PeriodicSolver, check_problem, contact_info
 from .floquet import floquet_batch
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
-from .spectral import ConvolutionProduct, FFTProduct, energy_filter, spectrum, synthesis, weights
+from .spectral import (
+    ConvolutionProduct,
+    FFTProduct,
+    energy_filter,
+    mesh_subspace,
+    spectrum,
+    synthesis,
+    weights,
+)
 
 #: an iterate whose mean square grows by this factor over the initial one is divergent
 _DIVERGENCE = 1e8
@@ -63,6 +81,56 @@ def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndar
     return x + beta * f - (dX + beta * dF) @ gamma
 
 
+class _ReducedMap:
+    """The map of eq. (26) written on u = Q_Rᵀ D (P, q', K+1), for mesh matrices of low rank.
+
+    D⁽ᴸ⁾ = T (F − Q_L Z(u⁽ᴸ⁻¹⁾)) with Z(u) = Σ_s B_s (ΔK_s ⊗ u), computed in the time
+    domain on zero-padded samples as ΔK(t) u(t), ΔK(t) = Σ_s Δk_s(t) B_s (q × q'): one
+    small matrix per sample, whatever the number of mesh matrices. Hence
+    u⁽ᴸ⁾ = Q_Rᵀ T F − Q_Rᵀ T Q_L Z(u⁽ᴸ⁻¹⁾); the receptances H(ω_k) = Q_Rᵀ T(ω_k) Q_L
+    are stored when q q' ≤ n, otherwise applied through the modes. Relaxation (27–28)
+    and Anderson mixing are linear, so they give the same sequence on u as on D; the
+    modal spectra are recovered once, at the end (:meth:`modal`).
+    """
+
+    def __init__(self, QL: np.ndarray, QR: np.ndarray, B: np.ndarray, Tf: np.ndarray, F: np.ndarray,
+                 product: FFTProduct) -> None:
+        self.QL, self.Tf, self.F, self.prod = QL.astype(complex), Tf, F, product
+        S, q, q2 = B.shape
+        self.q = q
+        self.Kt = np.ascontiguousarray(np.tensordot(product.dk_t, B, axes=(0, 0)))  # (L, q, q'): ΔK(t)
+        self.QRt = QR.T.astype(complex)  # (q', n)
+        n = QL.shape[0]
+        self.H = None
+        if q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
+            self.H = np.stack([self.QRt @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)
+        self.u0 = self.QRt @ (Tf * F)  # (P, q', K+1)
+
+    def Z(self, u: np.ndarray) -> np.ndarray:
+        """Σ_s B_s (ΔK_s ⊗ u): (P', q', K+1) → (P', q, K+1)."""
+        L, K = self.prod.L, self.prod.K
+        ut = sfft.irfft(u * L, n=L, axis=-1)  # (P', q', L)
+        z = np.einsum("lab,pbl->pal", self.Kt, ut)  # (P', q, L)
+        return sfft.rfft(z, axis=-1)[..., : K + 1] / L
+
+    def __call__(self, u: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        full = idx.size == self.u0.shape[0]
+        Z = self.Z(u)
+        u0 = self.u0 if full else self.u0[idx]
+        if self.H is None:
+            Tf = self.Tf if full else self.Tf[idx]
+            return u0 - self.QRt @ (Tf * (self.QL @ Z))
+        H = self.H if full else self.H[idx]
+        out = u0.copy()
+        for b in range(self.q):
+            out -= H[:, :, b, :] * Z[:, None, b, :]
+        return out
+
+    def modal(self, u: np.ndarray) -> np.ndarray:
+        """The modal spectra D = T (F − Q_L Z(u)) (P, n, K+1) of mesh coordinates u."""
+        return self.Tf * (self.F - self.QL @ self.Z(u))
+
+
 class IterativeSpectralMethod(PeriodicSolver):
     """Iterative spectral method (paper §4.3): relaxed fixed point on the filtered discrete spectrum."""
 
@@ -72,8 +140,8 @@ class IterativeSpectralMethod(PeriodicSolver):
     parameters: ClassVar[dict[str, Param]] = {
         "tolerance": Param(None, 1e-6, "convergence threshold ε on R_α (eq. 29) and on the relative change of the spectra [-]", minimum=0.0),
         "relaxation": Param(None, 0.2, "relaxation factor σ of eq. (27–28); the paper uses 0.2 for spur gears [-]", minimum=0.0, maximum=0.95),
-        "energy_threshold": Param(None, 0.001, "energy share below which a spectral component is dropped (§4.3, 1 %) [-]; 0 keeps all", minimum=0.0, maximum=1.0),
-        "n_f": Param(None, 10.0, "f_max = n_f × max mesh frequency (§4.3) [-]", minimum=0.0),
+        "energy_threshold": Param(None, 0.0, "energy share of a signal's fluctuating part below which a spectral component is dropped (§4.3; the paper uses 0.01) [-]; 0 (default) keeps all", minimum=0.0, maximum=1.0),
+        "n_f": Param(None, 0.0, "f_max = n_f × max mesh frequency (§4.3; the paper uses 10) [-]; 0 (default): no cut, every harmonic the samples resolve", minimum=0.0),
         "max_iterations": Param(None, 200, "maximum number of iterations", kind="int", minimum=1),
         "acceleration": Param(None, "none", "'none' (relaxation, eq. 27–28) or 'anderson' mixing on the same fixed point", kind="str", choices=("none", "anderson")),
         "anderson_memory": Param(None, 8, "number of previous iterates Anderson mixing uses", kind="int", minimum=1),
@@ -109,20 +177,30 @@ class IterativeSpectralMethod(PeriodicSolver):
         N, S = p0.n_samples, p0.n_meshes
         mf: ModalForm = modal_form(p0)
         # f_max in harmonics of the base period: n_f × f_mesh × T is speed independent
-        K = int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9))
-        K = min(K, (N - 1) // 2)
+        K = (N - 1) // 2
+        if o["n_f"] > 0:
+            K = min(K, int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9)))
         periods = np.array([p.period for p in problems])
         om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
         Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
         thr = o["energy_threshold"]
+
+        def filt(D: np.ndarray) -> np.ndarray:
+            """The energy filter of §4.3 (criterion i), per signal: a no-op at threshold 0."""
+            return D if thr <= 0 else np.where(energy_filter(D, thr), D, 0)
+
         F = spectrum(np.stack([mf.to_modal(p.force) for p in problems]), K)  # (P, n, K+1)
-        F = np.where(energy_filter(F, thr), F, 0)
-        dK = spectrum(p0.stiffness_variation, K)  # (S, K+1)
-        dK = np.where(energy_filter(dK, thr), dK, 0)
+        F = filt(F)
+        dK = filt(spectrum(p0.stiffness_variation, K))  # (S, K+1)
         product = (ConvolutionProduct if o["product"] == "convolution" else FFTProduct)(dK)
         w = weights(K)
 
         G2 = mf.G.reshape(-1, mf.G.shape[-1]).astype(complex) if S else None
+        P = len(problems)
+        # reduced iteration on the mesh coordinates when the G_s share a small subspace
+        sub = mesh_subspace(mf.G, p0.stiffness_variation) if (S and thr <= 0 and isinstance(product, FFTProduct)) else None
+        if sub is not None and max(sub[0].shape[1], sub[1].shape[1]) >= mf.G.shape[1]:
+            sub = None  # no smaller subspace: iterate on the modes
 
         def G_of(D: np.ndarray) -> np.ndarray:
             """The right-hand side of eq. (26) for iterates D (P', n, K+1)."""
@@ -138,12 +216,27 @@ class IterativeSpectralMethod(PeriodicSolver):
                 Z = product(Y, R)
             return Tf_act * (F_act - Z)
 
-        def filt(D: np.ndarray) -> np.ndarray:
-            return np.where(energy_filter(D, thr), D, 0)
+        def energy(X: np.ndarray) -> np.ndarray:
+            """Mean square per signal (Parseval, eq. 29's ED), over the last axis."""
+            e = X.real**2
+            e += X.imag**2
+            return e @ w
 
-        P = len(problems)
-        D = filt(Tf * F)  # eq. (25)
-        E0 = np.einsum("k,pak->p", w, np.abs(D) ** 2)
+        if sub is None:
+            X = filt(Tf * F)  # eq. (25)
+            step = G_of
+        else:
+            # D = T (F − Q_L Z(u)) with Z(u) = Σ_s B_s (ΔK_s ⊗ u), u = Q_Rᵀ D: the iterates of D are
+            # linear in u, so relaxing / accelerating u is the same sequence in far fewer unknowns
+            QL, QR, B = sub
+            lin = _ReducedMap(QL, QR, B, Tf, F, product)
+            X = lin.u0.copy()  # eq. (25) in mesh coordinates
+
+            def step(u: np.ndarray) -> np.ndarray:
+                return lin(u, idx)
+
+        EX = energy(X)  # (P, n) or (P, q)
+        E0 = EX.sum(axis=1)
         active = np.ones(P, dtype=bool)
         converged = np.zeros(P, dtype=bool)
         diverged = np.zeros(P, dtype=bool)
@@ -158,37 +251,43 @@ class IterativeSpectralMethod(PeriodicSolver):
             if not active.any():
                 break
             idx = np.nonzero(active)[0]
-            Tf_act, F_act = Tf[idx], F[idx]
-            Dold = D[idx]
-            Dnew = G_of(Dold)  # eq. (26)
+            full = idx.size == P
+            Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
+            Xold = X if full else X[idx]
+            EX_old = EX if full else EX[idx]
+            Xnew = step(Xold)  # eq. (26)
             if o["acceleration"] == "anderson":
-                out = np.empty_like(Dnew)
+                out = np.empty_like(Xnew)
                 for j, pi in enumerate(idx):
-                    x = Dold[j].view(float).ravel()
-                    g = Dnew[j].view(float).ravel()
-                    out[j] = _anderson(x, g, hist[pi], 1 - sigma).view(complex).reshape(Dnew[j].shape)
+                    x = Xold[j].view(float).ravel()
+                    g = Xnew[j].view(float).ravel()
+                    out[j] = _anderson(x, g, hist[pi], 1 - sigma).view(complex).reshape(Xnew[j].shape)
                     hist[pi].append((x.copy(), g - x))
                     if len(hist[pi]) > o["anderson_memory"]:
                         hist[pi].pop(0)
-                Dnew = out
+                Xnew = out
             else:
-                Dnew = (1 - sigma) * Dnew + sigma * Dold  # eq. (27–28)
-            Dnew = filt(Dnew)
-            ED_new = np.einsum("k,pak->pa", w, np.abs(Dnew) ** 2)
-            ED_old = np.einsum("k,pak->pa", w, np.abs(Dold) ** 2)
-            sig = ED_old > 1e-24 * ED_old.max(axis=1, keepdims=True)
-            Ra = np.where(sig, np.abs(ED_new - ED_old) / np.where(sig, ED_old, 1), 0).max(axis=1)  # eq. (29)
-            change = np.sqrt(np.einsum("k,pak->p", w, np.abs(Dnew - Dold) ** 2) / np.maximum(ED_new.sum(axis=1), 1e-300))
+                Xnew *= 1 - sigma  # eq. (27–28)
+                Xnew += sigma * Xold
+            Xnew = filt(Xnew) if sub is None else Xnew
+            EX_new = energy(Xnew)
+            sig = EX_old > 1e-24 * EX_old.max(axis=1, keepdims=True)
+            Ra = np.where(sig, np.abs(EX_new - EX_old) / np.where(sig, EX_old, 1), 0).max(axis=1)  # eq. (29)
+            change = np.sqrt(energy(Xnew - Xold).sum(axis=1) / np.maximum(EX_new.sum(axis=1), 1e-300))
             res = Ra if o["criterion"] == "energy" else np.maximum(Ra, change)
-            D[idx] = Dnew
+            if full:
+                X, EX = Xnew, EX_new
+            else:
+                X[idx], EX[idx] = Xnew, EX_new
             for j, pi in enumerate(idx):
                 residuals[pi].append(float(res[j]))
                 iterations[pi] = it
-            bad = ~np.isfinite(res) | (ED_new.sum(axis=1) > _DIVERGENCE * np.maximum(E0[idx], 1e-300))
+            bad = ~np.isfinite(res) | (EX_new.sum(axis=1) > _DIVERGENCE * np.maximum(E0[idx], 1e-300))
             done = res < tol
             converged[idx[done & ~bad]] = True
             diverged[idx[bad]] = True
             active[idx[done | bad]] = False
+        D = X if sub is None else lin.modal(X)
         out: list[Solution] = []
         floquets = floquet_batch(problems, o["floquet_substeps"]) if o["stability"] else None
         for i, p in enumerate(problems):

@@ -56,6 +56,37 @@ def energy_filter(X: np.ndarray, threshold: float) -> np.ndarray:
     return keep
 
 
+def mesh_subspace(G: np.ndarray, dk: np.ndarray, rtol: float = 1e-6) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """ΔK(t) = Σ_s Δk_s(t) G_s = Q_L [Σ_s Δk_s(t) B_s] Q_Rᵀ with orthonormal Q_L (n, q), Q_R (n, q').
+
+    Q_L and Q_R span the column and row spaces of ΔK(t) over all samples t: the left
+    singular vectors of [M_1 … M_S], M_j = Σ_s W_sj G_s with W Wᵀ = Δk Δkᵀ (so that
+    Σ_j M_j M_jᵀ = Σ_t ΔK ΔKᵀ; likewise for the rows), whose singular values exceed
+    ``rtol`` × the largest: ΔK(t) is kept to ``rtol`` (RMS over the period). The paper's mesh matrices are rank one
+    (Δk_s V_ms V_msᵀ): q = S. In the per-cell model V_i = V_0 + z_i V_1 (the lever arm
+    of a cell about the gear centres varies only across the face), so its many POD
+    components span 2 directions per mesh (the catalog's next singular values are
+    1e-7–1e-10 of the largest: round-off of the 12-dof POD, dropped at ``rtol`` = 1e-6,
+    which moves the response by ~1e-7 of its parametric part). None when ΔK vanishes.
+    """
+    lam, U = np.linalg.eigh(dk @ dk.T)  # Δk Δkᵀ = U Λ Uᵀ
+    W = U * np.sqrt(np.clip(lam, 0.0, None))  # Σ_t ΔK ΔKᵀ = Σ_j M_j M_jᵀ with M_j = Σ_s W_sj G_s
+    M = np.tensordot(W, G, axes=(0, 0))  # (S, n, n)
+
+    def basis(C: np.ndarray) -> np.ndarray:
+        u, sv, _ = np.linalg.svd(C, full_matrices=False)
+        if sv.size == 0 or not sv[0] > 0:
+            return u[:, :0]
+        return u[:, : int(np.count_nonzero(sv > rtol * sv[0]))]
+
+    QL = basis(np.concatenate(list(M), axis=1))
+    QR = basis(np.concatenate([m.T for m in M], axis=1))
+    if QL.shape[1] == 0 or QR.shape[1] == 0:
+        return None
+    B = QL.T @ G @ QR  # (S, q, q')
+    return QL, QR, B
+
+
 class ConvolutionProduct:
     """Σ_s ΔK_s ⊗ Y_s by the finite double sums of eq. (32) over retained components.
 
@@ -124,6 +155,27 @@ class FFTProduct:
         self.K = K1 - 1
         self.L = sfft.next_fast_len(3 * self.K + 1, real=True)
         self.dk_t = sfft.irfft(dK * self.L, n=self.L, axis=-1)  # (S, L)
+        self._fac_G: np.ndarray | None = None
+        self._fac: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def _factors(self, G: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """(U σ (n, R), Vᵀ (R, n), mesh index (R,)) of the SVDs of the G_s, or None when R ≥ n."""
+        if self._fac_G is G:
+            return self._fac
+        S, a, b = G.shape
+        Us, Vts, idx = [], [], []
+        for s in range(S):
+            u, sv, vt = np.linalg.svd(G[s])
+            r = int(np.count_nonzero(sv > 1e-12 * max(sv.max(initial=0.0), 1e-300)))
+            Us.append(u[:, :r] * sv[:r])
+            Vts.append(vt[:r])
+            idx.extend([s] * r)
+        R = len(idx)
+        fac = None
+        if 0 < R < min(a, b):
+            fac = (np.concatenate(Us, axis=1), np.concatenate(Vts, axis=0), np.array(idx, dtype=int))
+        self._fac_G, self._fac = G, fac
+        return fac
 
     def __call__(self, Y: np.ndarray, R: np.ndarray | None = None) -> np.ndarray:
         y = sfft.irfft(Y * self.L, n=self.L, axis=-1)  # (..., S, n, L)
@@ -131,11 +183,23 @@ class FFTProduct:
         return sfft.rfft(z, axis=-1)[..., : self.K + 1] / self.L
 
     def apply(self, G: np.ndarray, D: np.ndarray) -> np.ndarray:
-        """Σ_s ΔK_s ⊗ (G_s D) for spectra D (P, n, K+1), with one inverse FFT per mode.
+        """Σ_s ΔK_s ⊗ (G_s D) for spectra D (P, n, K+1).
 
-        The inverse transform is linear, so G_s is applied to the time signal of D
-        (one gemm for all meshes and speeds) instead of transforming every G_s D.
+        When the mesh matrices have low rank (Σ_s rank G_s < n: the paper's
+        rank-one Δk_s V_ms V_msᵀ, or a few components of the per-cell model),
+        G_s = Σ_r σ_r u_r v_rᵀ is applied as Σ_r σ_r u_r [ΔK_s ⊗ (v_rᵀ D)]: one
+        inverse and one forward FFT per rank component instead of per mode.
+        Otherwise G_s is applied to the time signal of D (one inverse FFT per mode,
+        one gemm for all meshes and speeds). Both are the same linear map.
         """
+        fac = self._factors(G)
+        if fac is not None:
+            U, Vt, s_of = fac
+            W = Vt.astype(complex) @ D  # (P, R, K+1)
+            w = sfft.irfft(W * self.L, n=self.L, axis=-1)  # (P, R, L)
+            w *= self.dk_t[s_of][None]
+            Wz = sfft.rfft(w, axis=-1)[..., : self.K + 1] / self.L
+            return U.astype(complex) @ Wz
         S, a, b = G.shape
         P = D.shape[0]
         d = sfft.irfft(D * self.L, n=self.L, axis=-1)  # (P, b, L)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gearframe.solvers import get
+from gearframe.solvers import ParametricProblem, get
 from gearframe.solvers.hill import hill_response
 
 from .cases import ltp3
@@ -28,16 +28,39 @@ def test_hill_truncation_converged(reference: np.ndarray) -> None:
 
 @pytest.mark.parametrize("product", ["convolution", "fft"])
 def test_ism_unfiltered_matches_hill(reference: np.ndarray, product: str) -> None:
-    # f_max = 10 × 3/T = 30 harmonics; no energy filter
-    sol = get("ism").solve(ltp3(), energy_threshold=0, tolerance=1e-10, product=product)
+    # the paper's f_max = 10 × 3/T = 30 harmonics; no energy filter
+    sol = get("ism").solve(ltp3(), n_f=10, energy_threshold=0, tolerance=1e-10, product=product)
     assert sol.converged and sol.stable
     assert sol.info["harmonics"] == 30
     assert rel(sol.response, reference) < 1e-6
 
 
-def test_ism_default_filter_is_approximate(reference: np.ndarray) -> None:
-    # 1 % energy filter (paper default) keeps the main components only: a few % error
-    sol = get("ism").solve(ltp3())
+#: first natural frequency of ltp3() × T (T = 1 ms)
+F1T = 2.91476
+
+
+@pytest.mark.parametrize("period_scale", [3 / (0.5 * F1T), 3 / (0.9 * F1T), 3 / F1T, 1 / F1T])
+def test_ism_defaults_match_hill(period_scale: float) -> None:
+    """Default options: no energy filter, no f_max cut (every harmonic of the 256 samples).
+
+    Reference: Hill's harmonic balance (80 harmonics, converged to 1e-12). The periods put
+    the 3rd harmonic (Δk_1 and the force) at 0.5, 0.9 and 1.0 of the first resonance, then
+    the fundamental on it. Tolerance 1e-4 of the max response (measured ≤ 3e-7); the paper's
+    filter (1 %, n_f = 10) must be visibly worse (> 1e-3; measured 1–6 %).
+    """
+    p = ltp3().with_period(1e-3 * period_scale)
+    ref = hill_response(p, 80)
+    sol = get("ism").solve(p)
+    assert sol.converged and sol.stable
+    assert sol.info["harmonics"] == 127  # (N − 1) // 2
+    assert rel(sol.response, ref) < 1e-4
+    paper = get("ism").solve(p, energy_threshold=0.01, n_f=10)
+    assert rel(paper.response, ref) > 1e-3
+
+
+def test_paper_filter_is_approximate(reference: np.ndarray) -> None:
+    # the paper's 1 % energy filter keeps the main components only: a few % error
+    sol = get("ism").solve(ltp3(), energy_threshold=0.01, n_f=10)
     assert sol.converged
     assert 1e-4 < rel(sol.response, reference) < 0.1
 
@@ -74,3 +97,41 @@ def test_newmark_substeps_refine() -> None:
     e1 = rel(get("newmark").solve(p, steady_state="shooting").response, ref)
     e2 = rel(get("newmark").solve(p, steady_state="shooting", substeps=2).response, ref)
     assert 3.6 < e1 / e2 < 4.4
+
+
+def _rank_one_problem(n: int = 12, N: int = 128, T: float = 1e-3) -> ParametricProblem:
+    """n-dof chain with two rank-one meshes (the paper's Δk_s V_ms V_msᵀ form), non-modal M and K."""
+    rng = np.random.default_rng(7)
+    Om = 2 * np.pi / T
+    t = np.arange(N) * T / N
+    k = (8 * Om) ** 2
+    K = k * (2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1))
+    K[-1, -1] = k
+    M = np.diag(rng.uniform(0.5, 1.5, n))
+    C = 0.1 * M * Om + 2e-3 * K / Om
+    v1, v2 = (v / np.linalg.norm(v) for v in rng.normal(size=(2, n)))
+    G = np.stack([np.outer(v1, v1), np.outer(v2, v2)])
+    dk = 0.3 * Om**2 * np.stack([np.sign(np.cos(3 * Om * t)) + 0.2 * np.cos(Om * t), np.sign(np.sin(2 * Om * t))])
+    f = rng.normal(size=(n, 1)) * (1 + np.cos(3 * Om * t) + 0.1 * np.sin(Om * t))[None]
+    return ParametricProblem(M, C, K, G, dk, f, T, mesh_frequencies=[3 / T, 2 / T])
+
+
+def test_reduced_mesh_coordinate_iteration_is_the_same_fixed_point() -> None:
+    """Low-rank mesh matrices: the FFT product iterates on u = Q_Rᵀ D (2 unknowns per harmonic).
+
+    Reference: Hill (all 63 harmonics of the 128 samples) and the convolution product,
+    which iterates on every mode. Square-wave Δk (slowly decaying spectrum) with a
+    non-modal M/K. Tolerance 1e-6 of the max response at ε = 1e-10 (measured 2.3e-7: Hill
+    keeps the Nyquist term of Δk, the ISM spectra stop at 63).
+    """
+    p = _rank_one_problem()
+    ref = hill_response(p, 63)
+    fft = get("ism").solve(p, tolerance=1e-10)
+    conv = get("ism").solve(p, tolerance=1e-10, product="convolution")
+    assert fft.converged and conv.converged
+    assert rel(fft.response, ref) < 1e-6
+    assert rel(conv.response, ref) < 1e-6
+    anderson = get("ism").solve(p, tolerance=1e-10, acceleration="anderson")
+    assert rel(anderson.response, ref) < 1e-6
+    assert rel(get("ism").solve(p).response, ref) < 1e-4  # defaults (ε = 1e-6): measured 2.7e-7
+    assert rel(get("ism").solve(p, energy_threshold=0.01, n_f=10).response, ref) > 0.01  # paper: 9 %
