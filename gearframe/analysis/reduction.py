@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..model.options import LINEARISATIONS
 from ..plugins.base import MemberMotion
 from ..solvers.problem import ContactModel, ParametricProblem
 from ..system.assemble import System, assemble
@@ -110,9 +111,9 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
     components a_r(t) [B_r] (a proper orthogonal decomposition, exact to 1e-9).
     ``"auto"`` (default) is :func:`default_linearisation` of the model.
     """
-    if linearisation not in ("averaged", "cells", "auto"):
-        raise InputError(f"linearisation must be 'auto', 'averaged' or 'cells', got {linearisation!r}",
-                         "linearisation")
+    if linearisation not in LINEARISATIONS:
+        raise InputError(f"linearisation must be one of {', '.join(map(repr, LINEARISATIONS))}, "
+                         f"got {linearisation!r}", "linearisation")
     system = assemble(model)
     if linearisation == "auto":
         linearisation = default_linearisation(system)

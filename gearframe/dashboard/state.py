@@ -26,6 +26,7 @@ import xarray as xr
 from .. import InputError
 from ..analysis.options import split_options
 from ..model import catalog_names, load
+from ..model.options import LINEARISATIONS
 from ..results import postprocess as pp
 from . import export, plots
 from .runner import run_in_chunks
@@ -87,7 +88,7 @@ class ExplorerState(param.Parameterized):
     file = param.String(default=None, allow_None=True, doc="model file to preload (path)")
 
     solver = param.Selector(default=_default_solver(), objects=_solver_names(), doc="an installed solver plugin")
-    linearisation = param.Selector(default="auto", objects=["auto", "averaged", "cells"],
+    linearisation = param.Selector(default="auto", objects=list(LINEARISATIONS),
                                    doc="ISM mesh model: gf.run's default ('auto': cells on helical / lead "
                                        "deviations), the paper's averaged V_ms, or the full cell stiffness")
     speed_range = param.Range(default=(50.0, 1600.0), bounds=(1.0, 6000.0), doc="driver speed range [rad/s]")

@@ -20,7 +20,7 @@ __all__ = ["check_run", "check_sweep", "check_modal", "check_quasi_static", "che
            "SELECTIONS", "LINEARISATIONS"]
 
 SELECTIONS = ("strain_energy", "lowest")
-LINEARISATIONS = ("averaged", "cells")
+LINEARISATIONS = ("auto", "averaged", "cells")  # "auto": cells where the averaged V_ms is off
 #: largest modal basis and sample count accepted from a keyword (as in the model file schema)
 MAX_MODES = 5000
 MAX_SAMPLES = 2**20
