@@ -14,7 +14,9 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from ._base import PluginConfig, Strict, _field_error
-from .quantities import Angle, Inertia, Mass, PositiveLength, Stiffness, TiltStiffness
+from .quantities import Angle, Inertia, Mass, PositiveLength, Stiffness, TiltStiffness, quantity
+
+SignedLength = quantity("m")
 
 __all__ = ["GearBody", "RingSpec", "CarrierSpec", "MemberSupport", "PlanetMesh", "PlanetarySet", "planetary_shafts"]
 
@@ -77,6 +79,8 @@ class MemberSupport(Strict):
 
     radial: Stiffness = 0.0
     torsional: TiltStiffness = 0.0
+    axial: Stiffness | None = None  # FE assembly, a ring without shaft: default = radial
+    tilt: TiltStiffness | None = None  # FE assembly, a ring without shaft: default axial r_b^2 / 2
 
 
 class PlanetMesh(Strict):
@@ -105,6 +109,9 @@ class PlanetarySet(Strict):
     planet_angles: list[Angle] | None = None  # carrier angles ψ_n of the planets, default 2π (n − 1)/N
     carrier: CarrierSpec
     pin_stiffness: Stiffness  # planet bearing (pin) stiffness, isotropic radial
+    pin_axial_stiffness: Stiffness | None = None  # FE assembly: default pin_stiffness
+    pin_tilt_stiffness: TiltStiffness | None = None  # FE assembly: default pin_stiffness b^2 / 12
+    pin_errors: list[SignedLength] | None = None  # tangential pin position error e_n of each planet
     supports: dict[Literal["sun", "ring", "carrier"], MemberSupport] = Field(default_factory=dict)
     sun_planet: PlanetMesh = Field(default_factory=PlanetMesh)
     ring_planet: PlanetMesh = Field(default_factory=PlanetMesh)
@@ -121,6 +128,8 @@ class PlanetarySet(Strict):
         gaps = [b - a for a, b in zip(wrapped, wrapped[1:] + [wrapped[0] + 2 * math.pi])]
         if self.planets > 1 and min(gaps) < 1e-6:
             raise _field_error("planet_angles", "two planets at the same carrier angle")
+        if self.pin_errors is not None and len(self.pin_errors) != self.planets:
+            raise _field_error("pin_errors", f"{len(self.pin_errors)} pin errors for {self.planets} planets")
         return self
 
     @property

@@ -29,6 +29,7 @@ from ..mesh.structure import MeshFrame, mesh_frame
 from ..model.load import Model
 from ..model.schema import ModelSpec
 from .dofs import DofMap
+from . import planetary_fe
 from .kinematics import Kinematics, kinematics
 from .refinement import segment_elements
 from .sparse import BlockMatrix
@@ -75,6 +76,8 @@ class System:
     #: driver speed ``reference_speed`` [rad/s]; :func:`~.speed.at_speed` re-evaluates them
     speed_elements: list[tuple[Any, np.ndarray, float]] = field(default_factory=list)
     reference_speed: float = 0.0
+    support_terms: list = field(default_factory=list)  #: (dofs, K) of planet pins and ring supports (issue 15)
+    static_force: Any = None  #: constant loads besides the driver torque (planet pin errors, issue 15)
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def memo(self, key: Any, build: Any) -> Any:
@@ -166,10 +169,6 @@ def assemble(model: Model | Any) -> System:
     if "system" in model._cache:
         return model._cache["system"]
     spec: ModelSpec = model.spec
-    if spec.planetary_sets:  # issue 15: planetary stages are not in the FE assembly yet
-        raise InputError("planetary sets are modelled by the lumped planetary model only (gf.modal, "
-                         "gearframe.planetary); the FE assembly, quasi-static and dynamic analyses do not "
-                         "include them yet", f"{model.source}: planetary_sets")
     kin = kinematics(spec)
     gears = {g.name: g for g in spec.gears}
     geo = {g.name: _gear_geom(g) for g in spec.gears}
@@ -198,6 +197,7 @@ def assemble(model: Model | Any) -> System:
                     center[dst.shaft] = center[src.shaft] + sgn * a * e
                     z0[dst.shaft] = z0[src.shaft] + local_z[src.shaft][ns.node] - local_z[dst.shaft][nd.node]
                     changed = True
+        changed = planetary_fe.place_coaxial(spec, center, z0, local_z) or changed  # issue 15
     for s in spec.shafts:  # disconnected shafts are rejected at load time; be defensive
         center.setdefault(s.name, np.zeros(2))
         z0.setdefault(s.name, 0.0)
@@ -222,6 +222,7 @@ def assemble(model: Model | Any) -> System:
         for label, zl in fe_nodes:
             dm.add_node(s.name, label)
             pos[(s.name, label)] = np.array([*center[s.name], z0[s.name] + zl])
+    planetary = planetary_fe.add_planetary_dofs(model, dm, pos)  # issue 15: planet (and ring) nodes
     coupling_dofs = []
     for k, c in enumerate(spec.couplings):
         coupling_dofs.append(dm.add(f"{c.shaft}.coupling{k}", 0, "rz"))
@@ -308,6 +309,8 @@ def assemble(model: Model | Any) -> System:
         M.add(idx, disk_mass_matrix(mass, idia, ip))
         gear_inertia[g.name] = (mass, ip, idia)
 
+    pin_load, pin_terms = planetary_fe.add_planetary_matrices(model, dm, pos, planetary, M, K)
+
     # --- mesh elements --------------------------------------------------------------------
     mesh_elems = []
     for i, m in enumerate(spec.meshes):
@@ -324,6 +327,7 @@ def assemble(model: Model | Any) -> System:
             pinion_torque=kin.mesh_torque.get(m.name, 0.0),
         ))
     _set_phases(spec, mesh_elems, pairs, center, kin)
+    mesh_elems += planetary_fe.planetary_meshes(model, dm, kin, planetary, len(mesh_elems))
 
     # --- where the torques act -----------------------------------------------------------
     driver = spec.operation.driver
@@ -338,7 +342,8 @@ def assemble(model: Model | Any) -> System:
     sysm = System(model=model, dofs=dm, mass=M.done(), structural_stiffness=K.done(), structural_damping=C.done(),
                   meshes=mesh_elems, kin=kin, node_position=pos, shaft_center=center,
                   driver_dof=driver_dof, grounded=grounded, gear_inertia=gear_inertia,
-                  speed_elements=speed_elems, reference_speed=ref_speed)
+                  speed_elements=speed_elems, reference_speed=ref_speed,
+                  static_force=pin_load if np.any(pin_load) else None, support_terms=pin_terms)
     model._cache["system"] = sysm
     return sysm
 

@@ -43,6 +43,7 @@ def kinematics(spec: ModelSpec) -> Kinematics:
     gtorque: dict[str, float] = {}
     order: dict[str, Fraction] = {}
     pending = list(range(len(spec.meshes)))
+    links = _planetary_links(spec)  # issue 15: a planetary set ties its sun, carrier and ring shafts
     # breadth-first from the driver: a mesh is processed once its pinion shaft has a speed
     while pending:
         progressed = False
@@ -65,9 +66,12 @@ def kinematics(spec: ModelSpec) -> Kinematics:
                 raise InputError(
                     f"mesh {m.name!r}: its 'pinion' {m.pinion!r} is on the driven side; the pinion of a mesh "
                     f"must be its driving member (swap pinion and gear)", f"meshes[{i}].pinion")
+        progressed = _propagate_planetary(links, ratio) or progressed
         if not progressed:
             i = pending[0]
             raise InputError("mesh not connected to the driver", f"meshes[{i}]")
+    while _propagate_planetary(links, ratio):  # sets downstream of the last mesh
+        pass
     # torques: the power entering a shaft leaves it through its driving gears, split
     # evenly when a shaft drives several meshes (statically determinate trains only)
     done: set[str] = set()
@@ -78,6 +82,12 @@ def kinematics(spec: ModelSpec) -> Kinematics:
         if s in done:
             continue
         done.add(s)
+        for ln in links:  # a planetary set passes the power of its input shaft on to its output shaft
+            if ln.shafts.get(ln.kin.input) == s and ln.kin.output in ln.shafts:
+                out_shaft = ln.shafts[ln.kin.output]
+                gain = abs(ln.kin.speed_ratio[ln.kin.input] / ln.kin.speed_ratio[ln.kin.output])
+                torque_on_shaft[out_shaft] = torque_on_shaft.get(out_shaft, 0.0) + torque_on_shaft.get(s, 0.0) * float(gain)
+                todo.append(out_shaft)
         out = [m for m in spec.meshes if gears[m.pinion].shaft == s]
         if not out:
             continue
@@ -91,3 +101,25 @@ def kinematics(spec: ModelSpec) -> Kinematics:
             torque_on_shaft[gg.shaft] = torque_on_shaft.get(gg.shaft, 0.0) + t_gear
             todo.append(gg.shaft)
     return Kinematics(ratio, eps, gtorque, order, mtorque)
+
+
+def _planetary_links(spec: ModelSpec) -> list:
+    if not spec.planetary_sets:
+        return []
+    from .planetary_fe import planetary_links
+
+    return planetary_links(spec)
+
+
+def _propagate_planetary(links: list, ratio: dict[str, Fraction]) -> bool:
+    """Speeds of a planetary set's member shafts once one of them (not the fixed member) has a speed."""
+    progressed = False
+    for ln in links:
+        known = [m for m, sh in ln.shafts.items() if sh in ratio and ln.kin.speed_ratio[m] != 0]
+        if not known or all(sh in ratio for sh in ln.shafts.values()):
+            continue
+        scale = ratio[ln.shafts[known[0]]] / ln.kin.speed_ratio[known[0]]
+        for m, sh in ln.shafts.items():
+            ratio.setdefault(sh, scale * ln.kin.speed_ratio[m])
+        progressed = True
+    return progressed

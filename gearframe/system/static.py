@@ -72,6 +72,8 @@ def static_load(system) -> np.ndarray:
     op = system.model.spec.operation
     F = np.zeros(system.n)
     F[system.driver_dof] = op.torque if op.rotation == "positive" else -op.torque
+    if getattr(system, "static_force", None) is not None:  # planet pin errors (issue 15)
+        F = F + system.static_force
     return F
 
 

@@ -118,7 +118,7 @@ def support_terms(system) -> list[tuple[np.ndarray, np.ndarray]]:
         mats = (inst.matrices_at(float(system.kin.speed_ratio[e.shaft]) * system.reference_speed)
                 if inst.speed_dependent else inst.matrices())
         out.append((np.array(idx), np.asarray(mats[1], dtype=float)))
-    return out
+    return out + list(getattr(system, "support_terms", []))  # planet pins, ring supports (issue 15)
 
 
 def nominal_mesh_terms(system) -> list[tuple[float, np.ndarray]]:
