@@ -293,6 +293,8 @@ def downstream_rotation(system: System, mesh_index: int, stage_only: bool = Fals
     spec = system.model.spec
     gears = {g.name: g for g in spec.gears}
     me = system.meshes[mesh_index]
+    if me.gear not in gears:  # a planet mesh (issue 15): the driven side is the set's planets and ring
+        return _planetary_rotation(system, me)
     start = gears[me.gear].shaft
     down, todo = set(), [start]
     while todo and not stage_only:
@@ -354,6 +356,8 @@ def _deviation_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarra
     total = None
     for me in system.meshes:
         for role, gname in (("pinion", me.pinion), ("gear", me.gear)):
+            if gname not in gears or not me.deviations:  # planets and rings (issue 15) carry no such deviations
+                continue
             g = gears[gname]
             ratio = float(system.kin.speed_ratio[g.shaft])
             mass, ip, idia = system.gear_inertia[gname]
@@ -367,3 +371,11 @@ def _deviation_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarra
                 part = Phi.T @ f
                 total = part if total is None else total + part
     return total
+
+
+def _planetary_rotation(system: System, me) -> np.ndarray:
+    """A planet mesh's driven member (the planet of a sun–planet mesh, the ring of a ring–planet mesh)
+    turning alone: the deviated kinematics of planet meshes stop at that member (issue 15, a simplification)."""
+    r = np.zeros(system.n)
+    r[me.dofs[11]] = 1.0
+    return r

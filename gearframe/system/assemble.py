@@ -28,8 +28,8 @@ from ..geometry.involute import GearGeometry, circle_pair, pair_geometry
 from ..mesh.structure import MeshFrame, mesh_frame
 from ..model.load import Model
 from ..model.schema import ModelSpec
-from .dofs import DofMap
 from . import planetary_fe
+from .dofs import DofMap
 from .kinematics import Kinematics, kinematics
 from .refinement import segment_elements
 from .sparse import BlockMatrix

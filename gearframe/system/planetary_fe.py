@@ -279,3 +279,21 @@ def planetary_meshes(model: Any, dm: Any, kin: Any, geos: list[_SetGeometry], fi
     for j, me in enumerate(out):
         me.index = first_index + j
     return out
+
+
+def lumped_coordinates(system: Any, index: int = 0) -> np.ndarray:
+    """S (3 (N + 3), n): the FE dofs of set ``index`` as the lumped model's coordinates q = S X
+    (members sun, ring, carrier, planets; x, y and u = r θ_z, :mod:`gearframe.planetary.lumped`), so that
+    FE modes can be classified with :func:`gearframe.planetary.modal.classify`."""
+    spec = system.model.spec
+    ps = spec.planetary_sets[index]
+    p = planetary_stage(spec, index).params
+    sun = next(g for g in spec.gears if g.name == ps.sun)
+    nodes = [(sun.shaft, sun.node), ring_shaft(ps), (ps.carrier.shaft, ps.carrier.node)]
+    nodes += [(planet_shaft(ps, k), 0) for k in range(ps.planets)]
+    radii = [p.member(m).radius for m in p.members]
+    S = np.zeros((3 * len(nodes), system.n))
+    for j, (node, r) in enumerate(zip(nodes, radii)):
+        d = system.dofs.node_dofs(*node)
+        S[3 * j, d[0]], S[3 * j + 1, d[1]], S[3 * j + 2, d[5]] = 1.0, 1.0, r
+    return S

@@ -41,3 +41,32 @@ def lin_parker_fe(planets: int = 4, fixed: str = "ring") -> dict:
         }],
         "operation": {"driver": "sun_shaft", "torque": "100 N*m"},
     })
+
+
+_STEEL = {"density": "7800 kg/m^3", "young_modulus": "210 GPa", "poisson_ratio": 0.3}
+
+
+def toothed_fe(planets: int = 3) -> dict:
+    """A toothed set (21/30/81 teeth, m_n = 3 mm, 30 mm face, ISO 6336 stiffness) on short steel shafts with
+    bearings at both nodes, the ring on its own support."""
+    b = {"kxx": "1e8 N/m", "kyy": "1e8 N/m", "kzz": "1e8 N/m"}
+    return copy.deepcopy({
+        "schema": "gearframe/1", "name": "toothed-planetary-fe",
+        "materials": {"steel": _STEEL},
+        "shafts": [{"name": "input", "material": "steel", "lengths": ["80 mm"], "outer_diameters": "40 mm"},
+                   {"name": "output", "material": "steel", "lengths": ["80 mm"], "outer_diameters": "80 mm"}],
+        "bearings": [{"shaft": s, "node": n, **b} for s in ("input", "output") for n in (0, 1)],
+        "gears": [{"name": "sun", "shaft": "input", "node": 1, "teeth": 21, "normal_module": "3 mm",
+                   "face_width": "30 mm", "bore_diameter": "30 mm"}],
+        "planetary_sets": [{
+            "name": "p1", "sun": "sun", "planets": planets, "pin_stiffness": "5e8 N/m", "carrier_rotation": False,
+            "ring": {"teeth": 81, "normal_module": "3 mm", "face_width": "30 mm", "addendum_coefficient": 0.8,
+                     "mass": "3 kg", "polar_inertia": "0.05 kg*m^2"},
+            "planet": {"teeth": 30, "normal_module": "3 mm", "face_width": "30 mm", "mass": "0.8 kg",
+                       "polar_inertia": "8e-4 kg*m^2"},
+            "carrier": {"shaft": "output", "node": 0, "mass": "4 kg", "polar_inertia": "0.04 kg*m^2"},
+            "supports": {"ring": {"radial": "1e9 N/m", "torsional": "1e8 N*m/rad"}},
+            "sun_planet": {"cells": 10}, "ring_planet": {"cells": 10},
+        }],
+        "operation": {"driver": "input", "torque": "200 N*m"},
+    })

@@ -1,0 +1,127 @@
+"""Planetary sets in the FE assembly (issue 15, session 3), checked against the independent lumped model.
+
+The lumped carrier-frame model (gearframe.planetary.lumped, Lin & Parker 1999) and the FE assembly
+(gearframe.system.planetary_fe: 6-dof nodes, rigid-arm pins, thin-slice mesh elements of eq. 7)
+share no code but the model file; with rigid, nearly massless shafts whose bearings are the
+lumped supports, the FE in-plane modes must be the lumped ones.
+"""
+
+import numpy as np
+import pytest
+
+import gearframe as gf
+from gearframe import InputError
+from gearframe.model import load
+from gearframe.planetary.build import planetary_stage
+from gearframe.planetary.modal import classify, planetary_modes
+from gearframe.planetary.static import load_sharing
+from gearframe.system.assemble import assemble
+from gearframe.system.planetary_fe import lumped_coordinates
+from tests.planetary._fe_models import R_S, lin_parker_fe, toothed_fe
+
+
+def _in_plane_modes(system):
+    """(frequencies, lumped-coordinate shapes) of the FE modes whose kinetic energy is in-plane."""
+    md = system.modes()
+    comp = np.array(system.dofs.component)
+    mask = np.isin(comp, ("x", "y", "rz")).astype(float)
+    M = system.mass.toarray() if hasattr(system.mass, "toarray") else system.mass
+    keep = []
+    for j in np.flatnonzero(~md.rigid_body & (md.frequency < 1e6)):  # not the massless shaft nodes (> 1e8 Hz)
+        phi = md.shapes[:, j]
+        if (phi * mask) @ M @ (phi * mask) > 0.999 * (phi @ M @ phi):
+            keep.append(j)
+    return md.frequency[keep], lumped_coordinates(system) @ md.shapes[:, keep]
+
+
+@pytest.mark.parametrize("n", [3, 4, 5])
+def test_fe_modes_match_lumped_lin_parker(n):
+    model = load(lin_parker_fe(n))
+    system = assemble(model)
+    f_fe, q = _in_plane_modes(system)
+    lm = planetary_modes(planetary_stage(model.spec, 0).params, 0.0)
+    f_l = lm.frequency[~lm.rigid_body]
+    assert f_fe.size == f_l.size == 3 * (n + 3) - 1  # one rigid rotation (sun + carrier, ring held)
+    np.testing.assert_allclose(f_fe, f_l, rtol=1e-3)  # measured: < 3e-5 (shaft mass 1e-4 of the sun's)
+    types_fe = [classify(q[:, j], lm.matrices, tolerance=1e-4) for j in range(q.shape[1])]
+    assert types_fe == list(lm.mode_type[~lm.rigid_body])
+    # Lin & Parker: 6 rotational (one rigid), 6 translational pairs, 3 planet families of multiplicity N − 3
+    assert (types_fe.count("rotational"), types_fe.count("translational"), types_fe.count("planet")) == (
+        5, 12, 3 * (n - 3))
+
+
+@pytest.mark.parametrize("n", [3, 4, 5])
+def test_equal_load_sharing_equally_spaced(n):
+    ms = assemble(load(lin_parker_fe(n))).mean()
+    W = ms.static_mesh_force
+    np.testing.assert_allclose(W, 100.0 / (n * R_S), rtol=1e-9)  # Σ W_sn r_bs = T, and W_rn = W_sn
+
+
+def test_pin_error_load_sharing_and_te_match_lumped():
+    raw = lin_parker_fe(4)
+    e = np.array([2e-6, 0.0, -1e-6, 0.0])
+    raw["planetary_sets"][0]["pin_errors"] = [f"{x} m" for x in e]
+    model = load(raw)
+    qs = gf.quasi_static(model)
+    ls = load_sharing(planetary_stage(model.spec, 0).params, 100.0, "sun", "carrier", e)
+    W = np.concatenate([ls.sun_mesh_force, ls.ring_mesh_force])
+    assert np.ptp(W) > 0.05 * W.mean()  # the error matters (6.7 % here)
+    te = qs.te_under_load.mean("angle").values  # constant-stiffness meshes: TE = W / k
+    np.testing.assert_allclose(te, W / 5e8, rtol=1e-8)
+    np.testing.assert_allclose(assemble(model).mean().static_mesh_force, W, rtol=1e-8)
+
+
+def test_toothed_set_quasi_static_is_phased_and_shared():
+    qs = gf.quasi_static(toothed_fe(3))
+    k = qs.mesh_stiffness.values
+    assert k.shape[0] == 6 and np.all(k.std(axis=1) > 0.1 * k.mean(axis=1))  # thin-slice Σk varies
+    # 21 sun teeth, 3 planets: in phase (Z_s/N integral), so every sun mesh (and ring mesh) is the same
+    np.testing.assert_allclose(k[:3], np.repeat(k[:1], 3, axis=0), rtol=1e-9)
+    np.testing.assert_allclose(k[3:], np.repeat(k[3:4], 3, axis=0), rtol=1e-9)
+
+
+@pytest.mark.slow
+def test_ism_matches_linear_newmark_on_fe_set():
+    model = load(toothed_fe(3))
+    speeds = [200.0, 600.0]
+    a = gf.run(model, speeds, solver="ism")
+    b = gf.run(model, speeds, solver="newmark", contact=False, substeps=16)
+    assert bool(a.converged.all())
+    # measured: 0.21 % at 200 rad/s, 3e-5 at 600 rad/s (Newmark with 16 steps per sample)
+    np.testing.assert_allclose(a.sf_te.values, b.sf_te.values, rtol=5e-3)
+
+
+def test_ring_driving_sets_refused_and_turning_carrier_warns():
+    raw = lin_parker_fe(3)
+    raw["operation"]["driver"] = "carrier_shaft"  # carrier input, ring fixed: the ring drives in the carrier frame
+    with pytest.raises(InputError) as e:
+        assemble(load(raw))
+    assert e.value.path.endswith("planetary_sets[0].fixed")
+    raw = lin_parker_fe(3, fixed="carrier")  # carrier fixed: exact, no warning
+    raw["shafts"].append({"name": "ring_shaft", "material": "rigid", "lengths": ["20 mm"], "outer_diameters": "20 mm"})
+    raw["bearings"].append({"shaft": "ring_shaft", "node": 0, "kxx": "1e8 N/m", "kyy": "1e8 N/m", "kzz": "1e8 N/m",
+                            "ktilt": "1e7 N*m/rad"})
+    raw["planetary_sets"][0]["ring"].update(shaft="ring_shaft", node=0)
+    assemble(load(raw))
+    raw = lin_parker_fe(3)
+    raw["planetary_sets"][0]["carrier_rotation"] = True
+    with pytest.warns(UserWarning, match="Coriolis"):
+        assemble(load(raw))
+
+
+def test_fe_geometry_errors_name_the_field():
+    raw = lin_parker_fe(3)
+    raw["planetary_sets"][0]["carrier"]["radius"] = "88.4 mm"
+    with pytest.raises(InputError) as e:
+        assemble(load(raw))
+    assert e.value.path.endswith("planetary_sets[0].carrier.radius")
+    raw = lin_parker_fe(3)
+    raw["planetary_sets"][0]["ring"]["base_diameter"] = "275 mm"
+    with pytest.raises(InputError) as e:
+        assemble(load(raw))
+    assert e.value.path.endswith("planetary_sets[0].ring.base_diameter")
+    raw = lin_parker_fe(3)
+    raw["planetary_sets"][0]["pin_errors"] = ["1 um"]
+    with pytest.raises(InputError) as e:
+        load(raw)
+    assert "pin_errors" in e.value.path
