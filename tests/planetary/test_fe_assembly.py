@@ -125,3 +125,43 @@ def test_fe_geometry_errors_name_the_field():
     with pytest.raises(InputError) as e:
         load(raw)
     assert "pin_errors" in e.value.path
+
+
+def _phased(z_sun: int, z_planet: int, z_ring: int) -> dict:
+    raw = toothed_fe(4)
+    raw["gears"][0]["teeth"] = z_sun
+    ps = raw["planetary_sets"][0]
+    ps["planet"]["teeth"], ps["ring"]["teeth"] = z_planet, z_ring
+    return raw
+
+
+def _sun_harmonics(ds) -> tuple[np.ndarray, np.ndarray]:
+    """|net torque| and |net force| on the sun from its 4 meshes at mesh harmonics 1..5, over the
+    largest harmonic of one sun-mesh force (base period = one mesh period here)."""
+    W = ds.mesh_force.isel(speed=0).values[:4]  # sun–planet meshes
+    psi, a = np.arange(4) * np.pi / 2, np.radians(20.0)  # planet angles, working pressure angle (no shift)
+
+    def h(x):
+        return np.abs(np.fft.rfft(x) / x.size)[1:6]
+
+    ref = h(W[0]).max()
+    fx = sum(W[k] * -np.sin(psi[k] - a) for k in range(4))
+    fy = sum(W[k] * np.cos(psi[k] - a) for k in range(4))
+    return h(W.sum(axis=0)) / ref, np.hypot(h(fx), h(fy)) / ref
+
+
+@pytest.mark.slow
+def test_planet_phasing_cancels_harmonics_in_the_fe_response():
+    """Parker (2000): 4 equally spaced planets, Z_s = 27 (sequentially phased): the net mesh torque on the
+    sun (rotational modes) has only harmonics h with h Z_s ≡ 0 (mod 4), the net force (translational
+    modes) only h Z_s ≡ ±1; h = 2 excites neither. With Z_s = 28 (in phase) the torque has every
+    harmonic and the net force none. Response of the FE model by ISM at 500 rad/s."""
+    seq = gf.run(_phased(27, 35, 97), [500.0])
+    inph = gf.run(_phased(28, 34, 96), [500.0])
+    assert bool(seq.converged.all()) and bool(inph.converged.all())
+    torque, force = _sun_harmonics(seq)
+    on_t, on_f = np.array([0, 0, 0, 1, 0], bool), np.array([1, 0, 1, 0, 1], bool)
+    assert np.all(torque[~on_t] < 1e-9) and np.all(torque[on_t] > 1e-2)  # measured: < 5e-15
+    assert np.all(force[~on_f] < 1e-9) and np.all(force[on_f] > 1e-2)
+    torque, force = _sun_harmonics(inph)
+    assert np.all(torque > 1e-2) and np.all(force < 1e-9)
