@@ -75,17 +75,25 @@ def mesh_report(model) -> xr.Dataset:
     return ds
 
 
-def modal(model, n_modes: int | None = None, *, speed: Any = None) -> xr.Dataset:
+def modal(model, n_modes: int | None = None, *, speed: Any = None, planetary: str = "auto") -> xr.Dataset:
     """Modes of the time-averaged system: natural_frequency, strain_energy_fraction, shape, rigid_body, whirl.
 
     Without ``speed``: the real modes of (K, M) (nothing spins; ``whirl`` is "none").
     With a driver ``speed`` [rad/s or a quantity]: the complex modes of eq. G2 at that speed
     (gyroscopic terms and bearing damping, :mod:`gearframe.system.whirl`): damped natural
     frequencies, complex ``shape``, ``damping_ratio`` and ``whirl`` ("forward"/"backward"/"none").
+    A model with ``[[planetary_sets]]``: ``planetary="lumped"`` gives the lumped stage (with
+    ``mode_type``), ``"fe"`` the FE assembly (shafts, bearings, every mesh); ``"auto"`` (default) the
+    FE assembly when the model has ``[[meshes]]`` too (a mixed drive), else the lumped stage.
     """
     model = load(model)
     check_modal(model, n_modes)
-    if model.spec.planetary_sets:  # issue 15: the lumped planetary stage, with mode_type
+    if planetary not in ("auto", "lumped", "fe"):
+        from .errors import InputError
+
+        raise InputError(f"planetary must be 'auto', 'lumped' or 'fe', got {planetary!r}", "planetary")
+    lumped = planetary == "lumped" or (planetary == "auto" and not model.spec.meshes)
+    if model.spec.planetary_sets and lumped:  # issue 15: the lumped planetary stage, with mode_type
         from .planetary.results import planetary_modal
 
         return planetary_modal(model, n_modes)

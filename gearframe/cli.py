@@ -65,10 +65,13 @@ def _cmd_validate(a: argparse.Namespace) -> int:
     from .system.supports import describe, free_motions, require_restrained
 
     m = load(a.file)
-    if m.spec.planetary_sets:  # issue 15: checked by load (geometry, kinematics, lumped model)
-        print(f"ok: {a.file} is a valid gearframe/1 model {m.name!r} (hash {m.content_hash}); "
-              "note: planetary sets run in modal analysis only (lumped model)")
-        return 0
+    if m.spec.planetary_sets:  # issue 15: valid for the lumped model; the FE assembly may still refuse it
+        try:
+            assemble(m)
+        except InputError as exc:
+            print(f"ok: {a.file} is a valid gearframe/1 model {m.name!r} (hash {m.content_hash}); note: "
+                  f"gf.modal uses the lumped planetary model; the FE analyses refuse it: {exc}")
+            return 0
     system = assemble(m)  # what the analyses assemble (element plugins, placement, gear bodies)
     if a.allow_free:
         motions = free_motions(system, held=True)

@@ -39,3 +39,20 @@ def test_runs_ism_against_linear_newmark():
     b = gf.run("planetary_parallel", speeds, solver="newmark", contact=False, substeps=4)
     assert bool(a.converged.all()) and bool(b.converged.all())
     np.testing.assert_allclose(a.sf_te.values, b.sf_te.values, rtol=0.03)
+
+
+def test_modal_of_a_mixed_drive_is_the_fe_one():
+    fe = gf.modal("planetary_parallel", 12)
+    assert fe.sizes["mesh"] == 7 and "mode_type" not in fe
+    assert int(fe.rigid_body.sum()) == 1  # the train's rotation (motor and load on couplings)
+    # its shape is the rigid-body kinematics (eq. 1) of the FE meshes: Willis' ratios, independently
+    rz = fe.shape.isel(mode=0).where(fe.component == "rz", drop=True)
+    by = {(str(s), int(n)): float(v) for s, n, v in zip(rz.shaft.values, rz.node.values, rz.values)}
+    sun = by[("input", 2)]
+    assert by[("intermediate", 0)] / sun == pytest.approx(21 / 102, rel=1e-6)
+    assert by[("stage1-planet2", 0)] / sun == pytest.approx(21 / 102 - 21 / 30 * (1 - 21 / 102), rel=1e-6)
+    assert by[("output", 1)] / sun == pytest.approx(-21 / 102 * 27 / 63, rel=1e-6)
+    with pytest.raises(gf.InputError):  # the lumped model covers a lone planetary set only
+        gf.modal("planetary_parallel", 12, planetary="lumped")
+    with pytest.raises(gf.InputError):
+        gf.modal("planetary_parallel", planetary="both")
