@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 from .involute import GearGeometry, inverse_involute, involute
-from .pair import PairGeometry
+from .pair import PairGeometry, check_mating, make_pair
 
 __all__ = ["InternalGearGeometry", "internal_pair_geometry", "trochoid_clearance"]
 
@@ -116,12 +116,7 @@ def internal_pair_geometry(
     """
     if not isinstance(ring, InternalGearGeometry):
         raise InputError("the gear of an internal pair must be an internal gear (ring)", "internal")
-    if abs(pinion.normal_module - ring.normal_module) > 1e-12 * pinion.normal_module:
-        raise InputError("pinion and ring must have the same normal module", "normal_module")
-    if abs(pinion.normal_pressure_angle - ring.normal_pressure_angle) > 1e-9:
-        raise InputError("pinion and ring must have the same normal pressure angle", "normal_pressure_angle")
-    if abs(pinion.helix_angle - ring.helix_angle) > 1e-9:
-        raise InputError("pinion and ring must have the same helix angle", "helix_angle")
+    check_mating(pinion, ring, "ring")
     if pinion.helix_angle > 0 and pinion.hand != ring.hand:
         raise InputError("a helical pinion and its ring need the same hand", "hand")
     z1, z2 = pinion.teeth, ring.teeth
@@ -167,14 +162,10 @@ def internal_pair_geometry(
                          "(raise the ring's profile shift or tooth difference)", "profile_shift")
     if xi_end <= xi_start:
         raise InputError("the gears do not mesh: empty path of contact", "center_distance")
-    b = min(pinion.face_width, ring.face_width)
-    if b <= 0:
-        raise InputError("face width must be > 0", "face_width")
-    return PairGeometry(
-        pinion=pinion, gear=ring, center_distance=a_w, working_pressure_angle=a_wt,
-        base_radius_pinion=rb1, base_radius_gear=rb2, line_of_action_length=t1t2,
+    return make_pair(
+        pinion, ring, min(pinion.face_width, ring.face_width), a_w, a_wt, rb1, rb2,
         xi_start=xi_start, xi_end=xi_end, xi_pitch=rb1 * math.tan(a_wt),
-        transverse_base_pitch=pinion.transverse_base_pitch, face_width=b,
+        transverse_base_pitch=pinion.transverse_base_pitch,
         base_helix_angle=pinion.base_helix_angle, helix_angle=pinion.helix_angle,
         hand=pinion.hand if pinion.helix_angle > 0 else 0, pinion_teeth=z1, gear_teeth=z2,
         has_flanks=True, notes=tuple(notes), internal=True,

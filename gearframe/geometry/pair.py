@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from ..errors import InputError
 from .involute import GearGeometry, inverse_involute, involute
 
-__all__ = ["PairGeometry", "pair_geometry", "circle_pair"]
+__all__ = ["PairGeometry", "pair_geometry", "circle_pair", "check_mating", "make_pair"]
 
 
 @dataclass(frozen=True)
@@ -128,12 +128,7 @@ def pair_geometry(
     The gear's hand is implied opposite to the pinion's (external pair); the
     pair ``hand`` is the pinion's.
     """
-    if abs(pinion.normal_module - gear.normal_module) > 1e-12 * pinion.normal_module:
-        raise InputError("pinion and gear must have the same normal module", "normal_module")
-    if abs(pinion.normal_pressure_angle - gear.normal_pressure_angle) > 1e-9:
-        raise InputError("pinion and gear must have the same normal pressure angle", "normal_pressure_angle")
-    if abs(pinion.helix_angle - gear.helix_angle) > 1e-9:
-        raise InputError("pinion and gear must have the same helix angle", "helix_angle")
+    check_mating(pinion, gear)
     a_t = pinion.transverse_pressure_angle
     a_ref = pinion.reference_radius + gear.reference_radius
     rb1, rb2 = pinion.base_radius, gear.base_radius
@@ -166,22 +161,12 @@ def pair_geometry(
         notes.append("approach limited by the pinion form circle")
     if xi_end <= xi_start:
         raise InputError("the gears do not mesh: empty path of contact", "center_distance")
-    b = min(pinion.face_width, gear.face_width)
-    if b <= 0:
-        raise InputError("face width must be > 0", "face_width")
-    return PairGeometry(
-        pinion=pinion,
-        gear=gear,
-        center_distance=a_w,
-        working_pressure_angle=a_wt,
-        base_radius_pinion=rb1,
-        base_radius_gear=rb2,
-        line_of_action_length=t1t2,
+    return make_pair(
+        pinion, gear, min(pinion.face_width, gear.face_width), a_w, a_wt, rb1, rb2,
         xi_start=xi_start,
         xi_end=xi_end,
         xi_pitch=xi_p,
         transverse_base_pitch=pinion.transverse_base_pitch,
-        face_width=b,
         base_helix_angle=pinion.base_helix_angle,
         helix_angle=pinion.helix_angle,
         hand=pinion.hand if pinion.helix_angle > 0 else 0,
@@ -236,24 +221,14 @@ def circle_pair(
     else:
         a_wt = float(pressure_angle)
         a_w = (rb1 + rb2) / math.cos(a_wt)
-    t1t2 = a_w * math.sin(a_wt)
     xi_p = rb1 * math.tan(a_wt)
     p_bt = 2 * math.pi * rb1 / pinion_teeth if pinion_teeth else math.nan
-    if face_width <= 0:
-        raise InputError("face width must be > 0", "face_width")
-    return PairGeometry(
-        pinion=None,
-        gear=None,
-        center_distance=a_w,
-        working_pressure_angle=a_wt,
-        base_radius_pinion=rb1,
-        base_radius_gear=rb2,
-        line_of_action_length=t1t2,
+    return make_pair(
+        None, None, face_width, a_w, a_wt, rb1, rb2,
         xi_start=xi_p,
         xi_end=xi_p,
         xi_pitch=xi_p,
         transverse_base_pitch=p_bt,
-        face_width=float(face_width),
         base_helix_angle=float(abs(helix_angle)),
         helix_angle=float(abs(helix_angle)),
         hand=(int(math.copysign(1, hand * (helix_angle or 1)))) if helix_angle else 0,
@@ -262,3 +237,25 @@ def circle_pair(
         has_flanks=False,
         notes=("circle-only gears: single contact line at the pitch point",),
     )
+
+
+def check_mating(pinion: GearGeometry, gear: GearGeometry, who: str = "gear") -> None:
+    """Mating condition of any pair, external or internal: the same normal module, normal pressure
+    angle and helix angle; raises :class:`InputError` naming the field."""
+    if abs(pinion.normal_module - gear.normal_module) > 1e-12 * pinion.normal_module:
+        raise InputError(f"pinion and {who} must have the same normal module", "normal_module")
+    if abs(pinion.normal_pressure_angle - gear.normal_pressure_angle) > 1e-9:
+        raise InputError(f"pinion and {who} must have the same normal pressure angle", "normal_pressure_angle")
+    if abs(pinion.helix_angle - gear.helix_angle) > 1e-9:
+        raise InputError(f"pinion and {who} must have the same helix angle", "helix_angle")
+
+
+def make_pair(pinion: GearGeometry | None, gear: GearGeometry | None, face_width: float, a_w: float, a_wt: float,
+              rb1: float, rb2: float, **fields) -> PairGeometry:
+    """A :class:`PairGeometry` with the fields every pair fills alike (a_w, α_wt, base radii,
+    T1T2 = a_w sin α_wt, face width b > 0, else :class:`InputError`); ``fields`` give the rest."""
+    if face_width <= 0:
+        raise InputError("face width must be > 0", "face_width")
+    return PairGeometry(pinion=pinion, gear=gear, center_distance=a_w, working_pressure_angle=a_wt,
+                        base_radius_pinion=rb1, base_radius_gear=rb2, line_of_action_length=a_w * math.sin(a_wt),
+                        face_width=float(face_width), **fields)

@@ -13,7 +13,7 @@ from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
-from ._base import PluginConfig, Strict, _field_error
+from ._base import PluginConfig, Strict, ToothData, _field_error
 from .quantities import Angle, Inertia, Mass, PositiveLength, Stiffness, TiltStiffness, quantity
 
 SignedLength = quantity("m")
@@ -21,42 +21,18 @@ SignedLength = quantity("m")
 __all__ = ["GearBody", "RingSpec", "CarrierSpec", "MemberSupport", "PlanetMesh", "PlanetarySet", "planetary_shafts"]
 
 
-class GearBody(Strict):
-    """A gear not sitting on a shaft node (planet, ring): tooth geometry plus its rigid-body inertia."""
+class GearBody(ToothData):
+    """A gear not sitting on a shaft node (planet, ring): tooth data plus its rigid-body inertia."""
 
-    teeth: int = Field(gt=0, le=10000)
-    normal_module: PositiveLength | None = None
-    face_width: PositiveLength | None = None
-    normal_pressure_angle: Angle = 0.3490658503988659  # 20 deg
-    helix_angle: Angle = 0.0
-    hand: Literal["right", "left"] | None = None
-    addendum_coefficient: float = Field(default=1.0, ge=0, le=3)
-    dedendum_coefficient: float = Field(default=1.25, ge=0, le=3)
-    profile_shift: float = Field(default=0.0, ge=-2, le=2)
-    base_diameter: PositiveLength | None = None
-    pitch_diameter: PositiveLength | None = None
     mass: Mass
     polar_inertia: Inertia
     diametral_inertia: Inertia | None = None
 
     @model_validator(mode="after")
-    def _geometry(self) -> GearBody:
-        if not (0 < self.normal_pressure_angle < math.radians(45)):
-            raise _field_error("normal_pressure_angle", "normal_pressure_angle must lie between 0 and 45 deg")
-        if abs(self.helix_angle) >= math.radians(45):
-            raise _field_error("helix_angle", "helix_angle must lie within ±45 deg")
-        if self.normal_module is None and self.base_diameter is None and self.pitch_diameter is None:
-            raise ValueError("give normal_module (flank geometry), or base_diameter or pitch_diameter")
+    def _flanks_need_width(self) -> GearBody:
         if self.normal_module is not None and self.face_width is None:
             raise _field_error("face_width", "a gear with flank geometry needs face_width")
-        if self.hand is None:
-            self.hand = "right" if self.helix_angle >= 0 else "left"
-        self.helix_angle = abs(self.helix_angle)
         return self
-
-    @property
-    def has_flanks(self) -> bool:
-        return self.normal_module is not None
 
 
 class RingSpec(GearBody):

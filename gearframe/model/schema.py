@@ -11,7 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
-from ._base import PluginConfig, Strict, _field_error
+from ._base import PluginConfig, Strict, ToothData, _field_error
 from .planetary_schema import PlanetarySet
 from .quantities import (
     Angle,
@@ -130,44 +130,16 @@ class Coupling(NodeRef):
     torsional_damping: TiltDamping = 0.0
 
 
-class Gear(NodeRef):
+class Gear(NodeRef, ToothData):
+    """A ``[[gears]]`` row: tooth data (:class:`~._base.ToothData`) on a shaft node, body and limits."""
+
     name: str = Field(min_length=1)
-    teeth: int = Field(gt=0, le=10000)
-    normal_module: PositiveLength | None = None
-    face_width: PositiveLength | None = None
-    normal_pressure_angle: Angle = 0.3490658503988659  # 20 deg
-    helix_angle: Angle = 0.0
-    hand: Literal["right", "left"] | None = None
-    addendum_coefficient: float = Field(default=1.0, ge=0, le=3)
-    dedendum_coefficient: float = Field(default=1.25, ge=0, le=3)
-    profile_shift: float = Field(default=0.0, ge=-2, le=2)
     bore_diameter: Length = 0.0
     mass: Mass | None = None
     polar_inertia: Inertia | None = None
     diametral_inertia: Inertia | None = None
-    base_diameter: PositiveLength | None = None
-    pitch_diameter: PositiveLength | None = None
     min_tip_thickness: Length | None = None  # normal tip thickness floor (default 0.2 m_n)
     allow_undercut: bool = False  # an undercut root is intended (not refused)
-
-    @model_validator(mode="after")
-    def _geometry(self) -> Gear:
-        import math
-
-        if not (0 < self.normal_pressure_angle < math.radians(45)):
-            raise _field_error("normal_pressure_angle", "normal_pressure_angle must lie between 0 and 45 deg")
-        if abs(self.helix_angle) >= math.radians(45):
-            raise _field_error("helix_angle", "helix_angle must lie within ±45 deg")
-        if self.normal_module is None and self.base_diameter is None and self.pitch_diameter is None:
-            raise ValueError("give normal_module (flank geometry), or base_diameter or pitch_diameter")
-        if self.hand is None:
-            self.hand = "right" if self.helix_angle >= 0 else "left"
-        self.helix_angle = abs(self.helix_angle)
-        return self
-
-    @property
-    def has_flanks(self) -> bool:
-        return self.normal_module is not None
 
     @property
     def reference_diameter(self) -> float:

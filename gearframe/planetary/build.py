@@ -191,6 +191,8 @@ def _input_member(spec: Any, ps: Any, sun: Any, where: str) -> str:
 
 def check_planetary_sets(spec: Any) -> None:
     """Reference and geometry checks of every ``[[planetary_sets]]`` row (called by ``gf.load``)."""
+    from ..model.load import _bind_plugin
+
     shafts = {s.name: s for s in spec.shafts}
     names: set[str] = set()
     for i, ps in enumerate(spec.planetary_sets):
@@ -206,17 +208,9 @@ def check_planetary_sets(spec: Any) -> None:
                 raise InputError(f"unknown shaft {ref.shaft!r}; {suggest(ref.shaft, shafts)}", f"{where}.{part}.shaft")
             if ref.node is None or ref.node >= shafts[ref.shaft].n_nodes:
                 raise InputError(f"node {ref.node} out of range on shaft {ref.shaft!r}", f"{where}.{part}.node")
-        for mesh in ("sun_planet", "ring_planet"):
+        for mesh in ("sun_planet", "ring_planet"):  # plugin parameters bound as for any [[meshes]] row
             cfg = getattr(ps, mesh)
-            try:
-                cls = plugins.get("stiffness", cfg.stiffness.model)
-            except InputError as exc:
-                raise InputError(exc.message, f"{where}.{mesh}.stiffness.model") from None
-            cfg.stiffness.params = cls.validate_parameters(cfg.stiffness.raw_params(), f"{where}.{mesh}.stiffness")
+            _bind_plugin("stiffness", cfg.stiffness, f"{where}.{mesh}.stiffness")
             for j, d in enumerate(cfg.deviations):
-                try:
-                    dcls = plugins.get("deviations", d.model)
-                except InputError as exc:
-                    raise InputError(exc.message, f"{where}.{mesh}.deviations[{j}].model") from None
-                d.params = dcls.validate_parameters(d.raw_params(), f"{where}.{mesh}.deviations[{j}]")
+                _bind_plugin("deviations", d, f"{where}.{mesh}.deviations[{j}]")
         planetary_stage(spec, i)
