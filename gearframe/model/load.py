@@ -19,7 +19,7 @@ from pydantic import ValidationError
 
 from .. import plugins
 from ..errors import InputError, suggest
-from .planetary_schema import planetary_shafts
+from .planetary_schema import drop_unset_fields, planetary_shafts
 from .schema import SCHEMA_VERSION, ModelSpec
 
 
@@ -57,6 +57,7 @@ class Model:
                             del row[k]
             if not data.get("planetary_sets"):  # added by issue 15: absent tables keep old hashes
                 data.pop("planetary_sets", None)
+            drop_unset_fields(data.get("planetary_sets", []))  # later planetary fields hash only when set
             for i, ps in enumerate(self.spec.planetary_sets):  # plugin parameters in SI, as for meshes
                 for part in ("sun_planet", "ring_planet"):
                     pm = getattr(ps, part)

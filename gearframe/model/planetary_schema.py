@@ -18,7 +18,8 @@ from .quantities import Angle, Inertia, Mass, PositiveLength, Stiffness, TiltSti
 
 SignedLength = quantity("m")
 
-__all__ = ["GearBody", "RingSpec", "CarrierSpec", "MemberSupport", "PlanetMesh", "PlanetarySet", "planetary_shafts"]
+__all__ = ["GearBody", "RingSpec", "CarrierSpec", "MemberSupport", "PlanetMesh", "PlanetarySet", "planetary_shafts",
+           "drop_unset_fields"]
 
 
 class GearBody(ToothData):
@@ -126,3 +127,16 @@ def planetary_shafts(spec: Any) -> list[list[str]]:
         sh = [gears[ps.sun].shaft] if ps.sun in gears else []
         out.append(sh + [ps.carrier.shaft] + ([ps.ring.shaft] if ps.ring.shaft else []))
     return out
+
+
+def drop_unset_fields(rows: list[dict]) -> None:
+    """Remove the fields added in issue 15 session 3 from dumped ``planetary_sets`` rows when unset, so
+    that content hashes of older planetary models stay as they were."""
+    for row in rows:
+        for k in ("pin_axial_stiffness", "pin_tilt_stiffness", "pin_errors"):
+            if row.get(k, 0) is None:
+                del row[k]
+        for sup in row.get("supports", {}).values():
+            for k in ("axial", "tilt"):
+                if sup.get(k, 0) is None:
+                    del sup[k]

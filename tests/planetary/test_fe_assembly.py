@@ -165,3 +165,12 @@ def test_planet_phasing_cancels_harmonics_in_the_fe_response():
     assert np.all(force[~on_f] < 1e-9) and np.all(force[on_f] > 1e-2)
     torque, force = _sun_harmonics(inph)
     assert np.all(torque > 1e-2) and np.all(force < 1e-9)
+
+
+def test_new_fields_keep_old_planetary_hashes():
+    # value recorded with the code before this session's fields (pin_errors, pin_*_stiffness, supports axial/tilt)
+    assert load("planetary_lin_parker").content_hash == "68815673c448789d"
+    raw = lin_parker_fe(3)
+    h = load(raw).content_hash
+    raw["planetary_sets"][0]["pin_errors"] = ["1 um", "0 um", "0 um"]
+    assert load(raw).content_hash != h
