@@ -174,3 +174,13 @@ def test_new_fields_keep_old_planetary_hashes():
     h = load(raw).content_hash
     raw["planetary_sets"][0]["pin_errors"] = ["1 um", "0 um", "0 um"]
     assert load(raw).content_hash != h
+
+
+@pytest.mark.slow
+def test_ism_matches_contact_newmark_without_contact_loss():
+    """Issue 15 item 5: ISM against contact Newmark ≤ 3 % on SF(TE) where no contact is lost."""
+    speeds = [200.0]
+    a = gf.run(toothed_fe(3), speeds, acceleration="anderson")
+    b = gf.run(toothed_fe(3), speeds, solver="newmark")  # normal-contact algorithm on the thin-slice cells
+    assert not bool(b.contact_loss.any()) and bool(b.converged.all())
+    np.testing.assert_allclose(a.sf_te.values, b.sf_te.values, rtol=0.03)  # measured: 1.3 %
