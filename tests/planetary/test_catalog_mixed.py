@@ -56,3 +56,12 @@ def test_modal_of_a_mixed_drive_is_the_fe_one():
         gf.modal("planetary_parallel", 12, planetary="lumped")
     with pytest.raises(gf.InputError):
         gf.modal("planetary_parallel", planetary="both")
+
+
+@pytest.mark.slow
+def test_sweep_equals_run():
+    speeds = [300.0, 500.0]
+    s = gf.sweep("planetary_parallel", speeds).compute()
+    r = gf.run("planetary_parallel", speeds)
+    assert list(s.mesh.values) == list(r.mesh.values)
+    np.testing.assert_allclose(s.sf_te.values, r.sf_te.values, rtol=1e-9)
