@@ -184,3 +184,18 @@ def test_ism_matches_contact_newmark_without_contact_loss():
     b = gf.run(toothed_fe(3), speeds, solver="newmark")  # normal-contact algorithm on the thin-slice cells
     assert not bool(b.contact_loss.any()) and bool(b.converged.all())
     np.testing.assert_allclose(a.sf_te.values, b.sf_te.values, rtol=0.03)  # measured: 1.3 %
+
+
+def test_helical_set_static_normal_forces():
+    raw = toothed_fe(3)
+    raw["gears"][0].update(helix_angle="15 deg", hand="right")
+    ps = raw["planetary_sets"][0]
+    ps["planet"].update(helix_angle="15 deg", hand="left")
+    ps["ring"].update(helix_angle="15 deg", hand="left")
+    system = assemble(load(raw))
+    W = system.mean().static_mesh_force
+    # closed form: tangential force T / (N r_bs) on every planet, along the normal / cos β_b
+    a_t = np.arctan(np.tan(np.radians(20)) / np.cos(np.radians(15)))
+    r_bs = 21 * 3e-3 / np.cos(np.radians(15)) / 2 * np.cos(a_t)
+    beta_b = np.arcsin(np.sin(np.radians(15)) * np.cos(np.radians(20)))
+    np.testing.assert_allclose(W, 200.0 / (3 * r_bs) / np.cos(beta_b), rtol=1e-6)
