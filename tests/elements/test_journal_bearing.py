@@ -101,14 +101,12 @@ JOURNAL = {"type": "short_journal_bearing", "load": "300 N", "clearance": "0.1 m
 def test_rotor_on_journal_bearings_matches_a_direct_harmonic_solve(speed):
     """Newmark on the reduced system (all elastic modes of the speed's symmetric stiffness, the skew
     K and the film damping projected) = (K(Ω) − Ω²M + iΩC(Ω))⁻¹ F on the full model, to Newmark's
-    time-step error (64 steps per revolution; the ISM refuses the non-symmetric K, naming Newmark)."""
+    time-step error (64 steps per revolution; the ISM and HBM: tests/solvers/test_cross_coupled.py)."""
     rows = [{**JOURNAL, "shaft": "rotor", "node": 0}, {**JOURNAL, "shaft": "rotor", "node": 2}]
     model = gf.load(_rotor(rows))
     b = reduced_system(model, reduced=False)
     rs = b.for_speed(speed)
     assert rs is not b and b.for_speed(speed) is rs  # rebuilt at this speed, and memoised
-    with pytest.raises(gf.InputError, match="Newmark"):
-        gf.plugins.get("solvers", "ism")().solve(b.at_speed(speed))
     sol = gf.plugins.get("solvers", "newmark")().solve(b.at_speed(speed), contact=False, stability=False)
     X = rs.basis @ sol.response
     s = rs.system

@@ -79,15 +79,19 @@ def test_problem_validation(change: dict, match: str) -> None:
         ParametricProblem(**{**_args(), **change})
 
 
-def test_non_symmetric_stiffness_goes_to_newmark_only() -> None:
-    """Cross-coupled bearings make K non-symmetric (issue #18): the problem accepts it, the ISM's
-    modal form refuses it naming Newmark."""
+def test_non_symmetric_stiffness_is_solved_by_the_ism() -> None:
+    """Cross-coupled bearings make K non-symmetric (issue #18): the problem accepts it and the ISM
+    (modes of the symmetric part, skew part in its matrix receptances) reaches Hill's solution with
+    the full K (to 1e-9; tests/solvers/test_cross_coupled.py has the physical cases)."""
+    from gearframe.solvers.hill import hill_response
+
     args = _args()
     K = args["stiffness"].copy()
     K[0, 1] += 0.1 * abs(K[0, 0])
     p = ParametricProblem(**{**args, "stiffness": K})
-    with pytest.raises(gearframe.InputError, match="not symmetric.*Newmark"):
-        gearframe.plugins.get("solvers", "ism")().solve(p)
+    sol = gearframe.plugins.get("solvers", "ism")().solve(p, tolerance=1e-12, stability=False)
+    ref = hill_response(p, (p.n_samples - 1) // 2)
+    assert sol.converged and np.abs(sol.response - ref).max() < 1e-9 * np.abs(ref).max()
 
 
 def test_with_period_rescales_time_only() -> None:
