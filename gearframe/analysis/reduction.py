@@ -6,6 +6,10 @@ time-averaged system, giving eq. 22:
     [M_φ] δ̈ + [C_φ] δ̇ + [K_φ] δ + Σ_s Δk_s(t) [G_φs] δ
         = Σ_s Φᵀ ( Ĥ_s(t) + (Σ_i k_si δe_s(M_i) H(Δso)) V̂_ms − Δk_s(t) [G_s] X̄o ).
 
+The damping is [C_φ] = diag(2 ζ_α ω_α) (the modal factors of ``[damping]``) + Φᵀ [C_e] Φ,
+[C_e] the damping of the bearings, couplings and element plugins (cxx, cyy, …,
+torsional_damping, fluid films), which need not be diagonal on the modes.
+
 ``reduced=False`` keeps every elastic mode, which is eq. 14 with the torsional
 rigid-body mode removed by the imposed input speed (the paper's Ω_in).
 """
@@ -187,9 +191,9 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
     skew = 0.5 * (Kc - Kc.T)
     if (skew.count_nonzero() if is_sparse(Kc) else np.any(skew)):  # cross-coupled bearings: the skew part of [Kc]
         stiff = stiff + Phi.T @ (skew @ Phi)  # (issue #18); the modes are those of the symmetric part
-    Ce = speed_module.element_damping(system)  # fluid-film damping of speed-dependent bearings
-    if Ce is not None:
-        damp = damp + Phi.T @ Ce @ Phi
+    Ce = system.structural_damping  # bearings, couplings, fluid films: Φᵀ [C_e] Φ beside the modal factors
+    if (Ce.count_nonzero() if is_sparse(Ce) else np.any(Ce)):  # (issue #18; it may couple the modes)
+        damp = damp + Phi.T @ (Ce @ Phi)
     VPhi = ms.mesh_vectors @ Phi  # (S, m)
     G_phi = np.einsum("si,sj->sij", VPhi, VPhi)  # Φᵀ G_s Φ with G_s = V̂ V̂ᵀ rank one (eq. 17)
     N = exc.angle.size

@@ -40,17 +40,3 @@ def _at_speed(system, speed: float):
         C[ix] += C1 - C0
     return dataclasses.replace(system, mass=M, structural_stiffness=K, structural_damping=C,
                                reference_speed=speed, _cache={})
-
-
-def element_damping(system) -> np.ndarray | None:
-    """[C] (n, n) of the speed-dependent elements at the system's speed, or None.
-
-    The reduced system adds Φᵀ C Φ to its modal damping: a fluid film's damping is
-    part of the bearing model (the modal factors of ``[damping]`` stay for the rest).
-    """
-    if not system.speed_elements:
-        return None
-    C = np.zeros((system.n, system.n))
-    for inst, idx, ratio in system.speed_elements:
-        C[np.ix_(idx, idx)] += inst.matrices_at(ratio * system.reference_speed)[2]
-    return C
