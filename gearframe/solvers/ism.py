@@ -181,12 +181,9 @@ class IterativeSpectralMethod(PeriodicSolver):
                 raise InputError("solve_batch needs problems that differ only in period and force", f"problems[{i}]")
         opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
         workers = _threads(opts["threads"], len(problems))
-        varying = any(not np.array_equal(problems[0].damping, p.damping) for p in problems[1:])
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
-            if not varying:
-                return self._run(batch, **opts)
-            # speed-dependent (gyroscopic) damping: matrix receptances per speed, in chunks of <= 256 MB
+            # matrix receptances (gyroscopic, bearing damping, cross-coupled K) per speed: chunks of <= 256 MB
             n, N = batch[0].n_dof, batch[0].n_samples
             chunk = max(1, int(2.56e8 // (16 * n * n * (N // 2 + 1))))
             return [s for i in range(0, len(batch), chunk) for s in self._run(batch[i:i + chunk], **opts)]
