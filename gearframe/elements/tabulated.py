@@ -58,17 +58,15 @@ class TabulatedBearing(ElementType):
         **{c: Param(unit=UNITS[c[0]], kind="quantity_list", doc=f"{c} at each speed") for c in COEFFICIENTS},
         "kzz": Param(unit="N/m", default="0 N/m", minimum=0, doc="axial stiffness (constant)"),
     }
+    exclusive: ClassVar[tuple[tuple[str, str], ...]] = (("speed", "file"),)  # lists or a CSV
     example: ClassVar[dict] = {"speed": ["100 rad/s", "1000 rad/s"], "kxx": ["1e8 N/m", "2e8 N/m"],
                                "kyy": ["1e8 N/m", "2e8 N/m"]}
 
     @classmethod
     def validate_parameters(cls, raw: Mapping[str, Any], path: str = "") -> dict[str, Any]:
         out = super().validate_parameters(raw, path)
-        at = f"{path}." if path else ""
-        if (out["file"] is None) == (out["speed"] is None):
-            raise InputError("give either file or speed (with coefficient lists)", f"{at}speed")
         if out["speed"] is not None:
-            _check({k: out[k] for k in ("speed", *COEFFICIENTS) if out[k] is not None}, at)
+            _check({k: out[k] for k in ("speed", *COEFFICIENTS) if out[k] is not None}, f"{path}." if path else "")
         return out
 
     def table(self) -> dict[str, np.ndarray]:

@@ -42,14 +42,13 @@ class TorqueRipple(ExcitationModel):
         "amplitudes": Param(unit="N*m", kind="quantity_list", required=True, doc="amplitude per harmonic"),
         "phases": Param(unit="rad", kind="quantity_list", doc="phase per harmonic (default 0)"),
     }
+    exclusive: ClassVar[tuple[tuple[str, str], ...]] = (("orders", "frequencies"),)
     example: ClassVar[dict] = {"shaft": "input", "node": 0, "orders": [1.5, 3], "amplitudes": ["40 N*m", "10 N*m"]}
 
     @classmethod
     def validate_parameters(cls, raw: Mapping[str, Any], path: str = "") -> dict[str, Any]:
         out = super().validate_parameters(raw, path)
         at = f"{path}." if path else ""
-        if (out["orders"] is None) == (out["frequencies"] is None):
-            raise InputError("give either orders or frequencies", f"{at}orders")
         n = len(out["orders"] if out["orders"] is not None else out["frequencies"])
         if len(out["amplitudes"]) != n:
             raise InputError(f"{len(out['amplitudes'])} amplitudes for {n} harmonics", f"{at}amplitudes")

@@ -102,6 +102,8 @@ class Plugin:
     example: ClassVar[dict[str, Any]] = {}
     #: keys that the framework consumes itself and passes through untouched
     reserved: ClassVar[tuple[str, ...]] = ()
+    #: pairs (a, b) of parameters of which exactly one must be given (``orders`` or ``frequencies``)
+    exclusive: ClassVar[tuple[tuple[str, str], ...]] = ()
 
     def __init__(self, **params: Any) -> None:
         self.params = params
@@ -128,6 +130,9 @@ class Plugin:
                 out[key] = spec.validate(spec.default, p) if spec.kind != "any" else spec.default
             else:
                 out[key] = None
+        for a, b in cls.exclusive:
+            if (out[a] is None) == (out[b] is None):
+                raise InputError(f"give either {a} or {b} (one of the two)", f"{path}.{a}" if path else a)
         return out
 
     @classmethod
