@@ -2,9 +2,11 @@
 
 The single-stage spur unit, ``--speeds`` speeds (default 8) through the ISM, once on its constant
 bearings and once on ``tabulated_bearing``s (symmetric coefficients, so the ISM applies) that make
-the system, its quasi-static excitations and pseudo-modes be rebuilt per speed.
+the system, its quasi-static excitations and pseudo-modes be rebuilt per speed; "unshared" is the
+tabulated case with the speed-independent parts (mesh cells, [G], rigid basis, free motions)
+recomputed per speed as well, the behaviour before they were shared.
 
-    python benchmarks/bench_speed_bearings.py [--speeds 8]
+    python benchmarks/bench_speed_bearings.py [--speeds 8] [--repeat 3]
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import numpy as np
 
 import gearframe as gf
 from gearframe.model.load import catalog_path
+from gearframe.system import speed as speed_module
 
 
 def models():
@@ -33,19 +36,27 @@ def models():
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--speeds", type=int, default=8)
+    ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
     speeds = np.linspace(100, 1500, a.speeds)
     out = {}
     for raw in models():  # warm up imports and numerical libraries (separate model objects: no cache)
         gf.run(gf.load(raw), speed=[200.0], stability=False)
-    for label, raw in zip(("constant", "tabulated"), models()):
-        t = time.perf_counter()
-        gf.run(gf.load(raw), speed=speeds, stability=False)
-        out[label] = time.perf_counter() - t
-    print(f"{a.speeds} speeds, single-stage spur, ISM, stability off (load + assemble + quasi-static + solve, after a warm-up):")
+    shared = speed_module.shared_memo
+    for _ in range(a.repeat):  # fresh model objects each time (no cache); the best of the repeats
+        for label, raw in zip(("constant", "tabulated", "unshared"), (*models(), models()[1])):
+            # "unshared": each speed's copy recomputes its mesh cells, [G], rigid basis, free motions
+            speed_module.shared_memo = shared if label != "unshared" else (lambda s, key, build: s.memo(key, build))
+            t = time.perf_counter()
+            gf.run(gf.load(raw), speed=speeds, stability=False)
+            out[label] = min(out.get(label, np.inf), time.perf_counter() - t)
+    speed_module.shared_memo = shared
+    print(f"{a.speeds} speeds, single-stage spur, ISM, stability off (load + assemble + quasi-static + solve, "
+          f"after a warm-up, best of {a.repeat}):")
     for k, v in out.items():
         print(f"  {k:<10} {v:7.2f} s")
     print(f"  ratio tabulated/constant: {out['tabulated'] / out['constant']:.2f}")
+    print(f"  ratio unshared/constant:  {out['unshared'] / out['constant']:.2f} (geometry recomputed per speed, as before)")
 
 
 if __name__ == "__main__":

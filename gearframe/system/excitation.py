@@ -118,6 +118,15 @@ def _mesh_cells(me, pinion_angle):
     return cells, V, k, gap, e_star
 
 
+def mesh_cells(system, me, pinion_angle: np.ndarray):
+    """:func:`_mesh_cells` (geometry, stiffness per length, deviations) memoised on ``system`` and
+    shared with its copies at other speeds: speed-dependent bearings do not change it."""
+    from .speed import shared_memo
+
+    th = np.ascontiguousarray(pinion_angle, dtype=float)
+    return shared_memo(system, ("mesh_cells", me.name, th.shape, th.tobytes()), lambda: _mesh_cells(me, th))
+
+
 def _expand(vec12: np.ndarray, dofs: np.ndarray, n: int) -> np.ndarray:
     out = np.zeros(n)
     out[dofs] = vec12
@@ -130,7 +139,7 @@ def _stages(system, angles: list[np.ndarray]) -> list[MeshExcitation]:
     data = []
     for me, angle in zip(system.meshes, angles):
         th = me.pinion_speed_ratio * angle - me.phase
-        data.append((me, th, *_mesh_cells(me, th)))
+        data.append((me, th, *mesh_cells(system, me, th)))
     # nominal mean mesh terms (geometry only) for the supports of the other stages
     nominal = []
     for me, _th, _cells, V, k, _gap, _e in data:

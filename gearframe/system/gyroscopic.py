@@ -86,7 +86,9 @@ def system_gyroscopic_matrix(system) -> np.ndarray:
     matrix at driver speed Ω_in is Ω_in [G] (it adds to [C]); zero when
     ``[operation] gyroscopic = false``. Cached on the system.
     """
-    return system.memo("gyroscopic", lambda: _assemble(system))
+    from .speed import shared_memo  # the same for the system's copies at other speeds
+
+    return shared_memo(system, "gyroscopic", lambda: _assemble(system))
 
 
 def _assemble(system) -> np.ndarray:

@@ -7,7 +7,10 @@ K and C re-evaluated at another driver speed Ω (each at its own shaft's speed
 r Ω), memoised per speed on the base system. The copy has its own cache, so the
 mean system, the modes and the quasi-static excitations (which all depend on
 [Kc]) are recomputed for it: the time-averaged system of eq. 16–17 depends on
-speed, and so do its pseudo-modes (eq. 21).
+speed, and so do its pseudo-modes (eq. 21). What depends on the geometry and the
+kinematics only — the cell grids and structure vectors of the meshes, [G], the
+rigid-body basis — is computed once for the base system and all its copies
+(:func:`shared_memo`).
 """
 
 from __future__ import annotations
@@ -15,6 +18,20 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+
+#: key of the cache that a system shares with its copies at other speeds
+SHARED = "shared_across_speeds"
+
+
+def shared_memo(system, key, build):
+    """``build()`` once per ``key`` for ``system`` and all its copies at other speeds (:func:`at_speed`):
+    for results that do not depend on the speed-dependent elements' coefficients."""
+    shared = system._cache.setdefault(SHARED, {})
+    try:
+        return shared[key]
+    except KeyError:
+        value = shared[key] = build()
+        return value
 
 
 def speed_dependent(system) -> bool:
@@ -39,4 +56,5 @@ def _at_speed(system, speed: float):
         K[ix] += K1 - K0
         C[ix] += C1 - C0
     return dataclasses.replace(system, mass=M, structural_stiffness=K, structural_damping=C,
-                               reference_speed=speed, _cache={})
+                               reference_speed=speed,
+                               _cache={SHARED: system._cache.setdefault(SHARED, {})})

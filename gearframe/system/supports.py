@@ -123,13 +123,13 @@ def support_terms(system) -> list[tuple[np.ndarray, np.ndarray]]:
 
 def nominal_mesh_terms(system) -> list[tuple[float, np.ndarray]]:
     """(k, V) per mesh from the geometry alone (all potentially active cells, a few positions)."""
-    from .excitation import _mesh_cells
+    from .excitation import mesh_cells
 
     out = []
     for me in system.meshes:
         period = me.pair.mesh_period_angle if np.isfinite(getattr(me.pair, "mesh_period_angle", np.nan)) else 1.0
         th = np.linspace(0.0, period, 8, endpoint=False)
-        _cells, V, k, _gap, _e = _mesh_cells(me, th)
+        _cells, V, k, _gap, _e = mesh_cells(system, me, th)
         w = float(k.sum())
         v = np.zeros(system.n)
         if w > 0:
@@ -141,12 +141,27 @@ def nominal_mesh_terms(system) -> list[tuple[float, np.ndarray]]:
 def free_motions(system, held: bool = True, mesh_terms=None) -> list[FreeMotion]:
     """Free rigid-body motions of the structure (cached for the nominal mesh terms)."""
     if mesh_terms is None:
-        return system.memo(("free_motions", held), lambda: _free_motions(system, held, None))
+        return system.memo(("free_motions", held), lambda: _free_motions_at_speed(system, held))
     return _free_motions(system, held, mesh_terms)
 
 
+def _free_motions_at_speed(system, held: bool) -> list[FreeMotion]:
+    """The free motions of a system with speed-dependent elements, shared with its copies at other
+    speeds as long as those elements' stiffness keeps its pattern of non-zero terms (a motion can
+    only become free where a term vanishes); otherwise computed afresh."""
+    if not system.speed_elements:
+        return _free_motions(system, held, None)
+    from .speed import shared_memo
+
+    pattern = tuple((np.asarray(inst.matrices_at(ratio * system.reference_speed)[1]) != 0).tobytes()
+                    for inst, _idx, ratio in system.speed_elements)
+    return shared_memo(system, ("free_motions", held, pattern), lambda: _free_motions(system, held, None))
+
+
 def _free_motions(system, held: bool, mesh_terms) -> list[FreeMotion]:
-    R, labels = rigid_basis(system)
+    from .speed import shared_memo
+
+    R, labels = shared_memo(system, "rigid_basis", lambda: rigid_basis(system))
     r = R.shape[1]
     Kr = np.zeros((r, r))
     for idx, Ke in support_terms(system):
