@@ -39,8 +39,14 @@ def _scalar(v: Any, where: str) -> float:
     return float(v)
 
 
-def from_ross(path: str | os.PathLike, name: str | None = None) -> dict[str, Any]:
-    """The ``gearframe/1`` model (a mapping, quantity strings in SI units) of a ROSS rotor file."""
+def from_ross(path: str | os.PathLike | Any, name: str | None = None, torque: float | None = None) -> dict[str, Any]:
+    """The ``gearframe/1`` model (a mapping, quantity strings in SI units) of a ROSS rotor file, or of a
+    ROSS ``Rotor`` / ``MultiRotor`` object (:func:`.ross_objects.from_ross_object`: the gear mesh too;
+    ``torque`` [N·m] on its driving shaft)."""
+    if not isinstance(path, (str, os.PathLike)):
+        from .ross_objects import from_ross_object
+
+        return from_ross_object(path, name, torque)
     src = str(path)
     try:
         data = tomllib.loads(Path(path).read_text())
@@ -61,9 +67,9 @@ def from_ross(path: str | os.PathLike, name: str | None = None) -> dict[str, Any
         elif kind in BEARING_KINDS or "kxx" in el:
             bearings.append((key, el))
         elif kind in ("GearElement", "GearElementTVMS"):
-            raise InputError("a ROSS gear element (MultiRotor) is not imported: ROSS 2.3.0 cannot save a "
-                             "MultiRotor (its GearElement has no saved geometry); build the mesh in gearframe",
-                             where)
+            raise InputError("a ROSS gear element is not read from a file: ROSS 2.3.0 cannot save a "
+                             "MultiRotor (its GearElement has no saved geometry); pass the MultiRotor object "
+                             "itself to gearframe.io.from_ross", where)
         else:
             raise InputError(f"ROSS element type {kind!r} has no gearframe equivalent", where)
     if not shafts:
@@ -71,7 +77,7 @@ def from_ross(path: str | os.PathLike, name: str | None = None) -> dict[str, Any
     return _model(src, name or Path(path).stem, shafts, disks, bearings)
 
 
-def _model(src: str, name: str, shafts: list, disks: list, bearings: list) -> dict[str, Any]:
+def _model(src: str, name: str, shafts: list, disks: list, bearings: list, shaft: str = "rotor") -> dict[str, Any]:
     shafts.sort(key=lambda kv: kv[1].get("n", 0))
     lengths, outer, inner, mats = [], [], [], set()
     for i, (key, el) in enumerate(shafts):
@@ -108,23 +114,23 @@ def _model(src: str, name: str, shafts: list, disks: list, bearings: list) -> di
         "schema": "gearframe/1", "name": name,
         "description": f"imported from the ROSS rotor file {Path(src).name} (gearframe.io.from_ross)",
         "materials": {"ross": {"density": _q(rho, "kg/m^3"), "young_modulus": _q(E, "Pa"), "shear_modulus": _q(G, "Pa")}},
-        "shafts": [{"name": "rotor", "material": "ross", "lengths": lengths, "outer_diameters": outer,
+        "shafts": [{"name": shaft, "material": "ross", "lengths": lengths, "outer_diameters": outer,
                     "inner_diameters": inner}],
         "disks": [], "bearings": [], "elements": [],
-        "operation": {"driver": "rotor", "torque": "0 N*m"},
+        "operation": {"driver": shaft, "torque": "0 N*m"},
     }
     for key, el in disks:
         where = f"{src}: [{key!r}]"
-        model["disks"].append({"shaft": "rotor", "node": node(el, where), "mass": _q(_scalar(el.get("m"), where), "kg"),
+        model["disks"].append({"shaft": shaft, "node": node(el, where), "mass": _q(_scalar(el.get("m"), where), "kg"),
                                "polar_inertia": _q(_scalar(el.get("Ip", 0.0), where), "kg*m^2"),
                                "diametral_inertia": _q(_scalar(el.get("Id", 0.0), where), "kg*m^2")})
     for key, el in bearings:
-        model_row = _bearing(el, f"{src}: [{key!r}]", node)
+        model_row = _bearing(el, f"{src}: [{key!r}]", node, shaft)
         model["elements" if "type" in model_row else "bearings"].append(model_row)
     return {k: v for k, v in model.items() if v != []}
 
 
-def _bearing(el: dict, where: str, node) -> dict[str, Any]:
+def _bearing(el: dict, where: str, node, shaft: str = "rotor") -> dict[str, Any]:
     n = node(el, where)
     for m in ("mxx", "mxy", "myx", "myy"):
         if any(abs(float(v)) > 0 for v in (el.get(m) or [0])):
@@ -137,13 +143,13 @@ def _bearing(el: dict, where: str, node) -> dict[str, Any]:
     if freq is not None and isinstance(freq, list) and len(freq) > 1:
         if any(len(v) not in (1, len(freq)) for v in vals.values()):
             raise InputError(f"coefficient lists must have one value or {len(freq)} (one per frequency)", where)
-        row: dict[str, Any] = {"type": TabulatedBearing.name, "shaft": "rotor", "node": n,
+        row: dict[str, Any] = {"type": TabulatedBearing.name, "shaft": shaft, "node": n,
                                "speed": [_q(f, "rad/s") for f in freq], "kzz": _q(kzz, "N/m")}
         for c, v in vals.items():
             v = v * len(freq) if len(v) == 1 else v
             row[c] = [_q(x, "N/m" if c[0] == "k" else "N*s/m") for x in v]
         return row
-    row = {"shaft": "rotor", "node": n, "kzz": _q(kzz, "N/m")}
+    row = {"shaft": shaft, "node": n, "kzz": _q(kzz, "N/m")}
     for c, v in vals.items():
         row[c] = _q(_scalar(v, f"{where}.{c}"), "N/m" if c[0] == "k" else "N*s/m")
     return row
