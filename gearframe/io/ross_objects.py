@@ -29,6 +29,7 @@ import math
 from typing import Any
 
 from ..errors import InputError
+from ..stiffness.constant import ConstantStiffness
 from .ross import COEFFS, _model, _q
 
 
@@ -152,6 +153,6 @@ def from_ross_object(obj: Any, name: str | None = None, torque: float | None = N
     model["gears"] = [_gear_row("pinion", "driving", pick[0], where), _gear_row("wheel", "driven", pick[1], where)]
     model["meshes"] = [{"name": "mesh", "pinion": "pinion", "gear": "wheel",
                         "center_line_angle": _q(float(getattr(obj, "orientation_angle", 0.0) or 0.0), "rad"),
-                        "stiffness": {"model": "constant", "value": _q(k, "N/m")}}]
+                        "stiffness": {"model": ConstantStiffness.name, "value": _q(k, "N/m")}}]
     model["operation"] = {"driver": "driving", "torque": _q(1000.0 * rb if torque is None else float(torque), "N*m")}
     return model
