@@ -53,7 +53,7 @@ import scipy.fft as sfft
 from ..errors import InputError
 from ..plugins.base import Param, Solution
 from .common import PeriodicSolver, check_problem, contact_info
-from .coupled_transfer import CoupledTransfer, modal_damping_matrices
+from .coupled_transfer import modal_damping_matrices
 from .floquet import floquet_batch
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
@@ -66,6 +66,7 @@ from .spectral import (
     synthesis,
     weights,
 )
+from .state_modes import StateSpaceTransfer, coupled_receptances, state_modes
 
 #: an iterate whose mean square grows by this factor over the initial one is divergent
 _DIVERGENCE = 1e8
@@ -95,6 +96,13 @@ def _threads(requested: int, n_problems: int) -> int:
     return 2 if n_problems >= 32 and (os.cpu_count() or 1) >= 2 else 1
 
 
+def _state_modes_apply(problems: list[ParametricProblem]) -> bool:
+    """True when the coupled receptances of ``problems`` come from their state modes (no n² K storage)."""
+    mf = modal_form(problems[0])
+    C = modal_damping_matrices(mf, problems)
+    return C is None or state_modes(mf.m, mf.k, C) is not None
+
+
 class _ReducedMap:
     """The map of eq. (26) written on u = Q_Rᵀ D (P, q', K+1), for mesh matrices of low rank.
 
@@ -116,7 +124,9 @@ class _ReducedMap:
         self.QRt = QR.T.astype(complex)  # (q', n)
         n = QL.shape[0]
         self.H = None
-        if q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
+        if isinstance(Tf, StateSpaceTransfer):  # coupled damping through the state modes: no n-sized temporaries
+            self.H = Tf.sandwich(self.QRt, QL)
+        elif q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
             self.H = np.stack([self.QRt @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)
         self.u0 = self.QRt @ (Tf * F)  # (P, q', K+1)
 
@@ -184,9 +194,10 @@ class IterativeSpectralMethod(PeriodicSolver):
         varying = any(not np.array_equal(problems[0].damping, p.damping) for p in problems[1:])
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
-            if not varying:
+            if not varying or _state_modes_apply(batch):
                 return self._run(batch, **opts)
-            # speed-dependent (gyroscopic) damping: matrix receptances per speed, in chunks of <= 256 MB
+            # speed-dependent (gyroscopic) damping without usable state modes: matrix receptances per
+            # speed, in chunks of <= 256 MB
             n, N = batch[0].n_dof, batch[0].n_samples
             chunk = max(1, int(2.56e8 // (16 * n * n * (N // 2 + 1))))
             return [s for i in range(0, len(batch), chunk) for s in self._run(batch[i:i + chunk], **opts)]
@@ -220,9 +231,9 @@ class IterativeSpectralMethod(PeriodicSolver):
         periods = np.array([p.period for p in problems])
         om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
         Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
-        Cg = modal_damping_matrices(mf, problems)  # gyroscopic (skew) coupling: matrix receptances
+        Cg = modal_damping_matrices(mf, problems)  # gyroscopic (skew) coupling: coupled receptances
         if Cg is not None:
-            Tf = CoupledTransfer(mf, Cg, om)
+            Tf = coupled_receptances(mf, Cg, om)
         thr = o["energy_threshold"]
 
         def filt(D: np.ndarray) -> np.ndarray:
