@@ -294,11 +294,15 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     every speed at once through the low-rank mesh channel ΔK = L C_j R
     (:func:`_mesh_channel`): each step costs O(P n (n + q)) whatever N. Problems
     whose damping differs (a speed-dependent velocity matrix) are batched by
-    equal damping. Falls back to :func:`floquet` per problem when M, C, K are not
+    equal damping, unless some damping is not diagonal (gyroscopic Ω ΦᵀGΦ): then one batch
+    in the per-speed state modes (:mod:`.floquet_coupled`). Falls back to :func:`floquet` per problem when M, C, K are not
     diagonal or ``substeps`` > 1.
     """
     if not problems:
         return []
+    coupled = _coupled_batch(problems, substeps)
+    if coupled is not None:
+        return coupled
     groups: dict[bytes, list[int]] = {}
     for i, p in enumerate(problems):
         groups.setdefault(np.ascontiguousarray(p.damping).tobytes(), []).append(i)
@@ -320,6 +324,23 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     if Z is None:
         Z = _state_recurrence(m, c, k, wc, dt, channel)
     return [_result(Zp) for Zp in Z]
+
+
+def _coupled_batch(problems: list[ParametricProblem], substeps: int) -> list[FloquetResult] | None:
+    """The batch through :func:`.floquet_coupled.coupled_monodromies` when M, K are diagonal and some
+    damping is not (a gyroscopic velocity matrix); None otherwise or when its state modes do not apply."""
+    from .floquet_coupled import coupled_monodromies
+
+    p0 = problems[0]
+    if substeps != 1 or not all(_is_diag(A) for A in (p0.mass, p0.stiffness)) \
+            or all(_is_diag(p.damping) for p in problems):
+        return None
+    Z = coupled_monodromies(problems, _mesh_channel(p0))
+    return None if Z is None else [_result(Zp) for Zp in Z]
+
+
+def _is_diag(A: np.ndarray) -> bool:
+    return np.count_nonzero(A - np.diag(np.diag(A))) == 0
 
 
 def _result(Phi: np.ndarray) -> FloquetResult:

@@ -1,0 +1,79 @@
+"""Batched Floquet monodromies with a coupled (gyroscopic) velocity matrix per speed.
+
+The Strang splitting of :mod:`.floquet` about the constant state matrix A_p
+(:mod:`.state_modes`: A_p = V_p Λ_p V_p⁻¹, one 2n × 2n eigen-decomposition per speed
+with C_p = C + Ω_p Φᵀ G Φ) gives the monodromy Π_j (I + X_j) Q_p with
+Q_p = exp(A_p Δt_p) and the mesh kick X_j: bot += −Δt/ω_c M⁻¹ L C_j R top (channel
+ΔK(t_j) = L C_j R of :func:`.floquet._mesh_channel`). In the eigen-coordinates
+y = V_p⁻¹ z, Q_p is y_r ← e^{λ_r Δt} y_r. A real state z has conjugate coordinates on
+conjugate eigenvalues, so only the n with Im λ > 0 are carried: z = 2 Re(V₁ y₁),
+y₁ = W₁ z (W₁ the matching rows of V⁻¹). One step is then
+
+    y₁ ← e^{λ₁ Δt} y₁;   y₁ += (W₁,bot M⁻¹ L) C_j (−Δt/ω_c) Re(2 R V₁,top y₁)
+
+the products of the per-problem Strang evaluation (:func:`.floquet.floquet`), the same
+approximation, for every speed of the batch at once. None when a state mode is real
+(overdamped) or V_p ill conditioned: the caller falls back to :func:`.floquet.floquet`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .problem import ParametricProblem
+from .state_modes import state_modes
+
+__all__ = ["coupled_monodromies"]
+
+
+def _paired(lam: np.ndarray, n: int) -> np.ndarray | None:
+    """Indices (P, n) of the eigenvalues with Im λ > 0, or None when some λ is (nearly) real."""
+    order = np.argsort(-lam.imag, axis=1)[:, :n]
+    top = np.take_along_axis(lam, order, axis=1)
+    if np.any(top.imag <= 1e-12 * np.abs(top)):
+        return None
+    return order
+
+
+def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.ndarray, np.ndarray, np.ndarray],
+                        chunk: int = 32) -> np.ndarray | None:
+    """Monodromies (P, 2n, 2n) of the scaled state [δ, δ̇/ω_c] for problems with diagonal M, K.
+
+    The problems differ in period and damping only; ``channel`` is the mesh channel of
+    the first (:func:`.floquet._mesh_channel`). None when the state modes do not apply.
+    """
+    p0 = problems[0]
+    n = p0.n_dof
+    m, k = np.diag(p0.mass), np.diag(p0.stiffness)
+    wc = float(np.sqrt(max(abs(k.sum()), 1e-300) / m.sum()))
+    modes = state_modes(m, k, np.stack([p.damping for p in problems]), wc)
+    if modes is None:
+        return None
+    sel = _paired(modes.lam, n)
+    if sel is None:
+        return None
+    lam = np.take_along_axis(modes.lam, sel, axis=1)  # (P, n)
+    V1 = np.take_along_axis(modes.V, sel[:, None, :], axis=2)  # (P, 2n, n)
+    W1 = np.take_along_axis(modes.W, sel[:, :, None], axis=1)  # (P, n, 2n)
+    L, C, R = channel
+    Rv = 2 * (R.astype(complex) @ V1[:, :n, :])  # (P, q', n): R top = Re(Rv y₁)
+    Lw = W1[:, :, n:] @ (L / m[:, None]).astype(complex)  # (P, n, q)
+    dt = np.array([p.period for p in problems]) / p0.n_samples
+    out = []
+    for lo in range(0, len(problems), chunk):
+        s = slice(lo, lo + chunk)
+        step = np.exp(lam[s] * dt[s, None])[:, :, None]  # (P', n, 1)
+        scale = (-dt[s] / wc)[:, None, None]
+        y = W1[s].copy()  # z = I
+        Rvs, Lws = Rv[s], Lw[s]
+        buf = np.empty_like(y)  # preallocated: temporaries of this size would be mapped anew every step
+        kick = np.zeros((y.shape[0], Lws.shape[2], y.shape[2]), dtype=complex)
+        for j in range(C.shape[0]):
+            np.multiply(y, step, out=y)
+            proj = (Rvs @ y).real  # (P', q', 2n): R top
+            proj *= scale
+            kick.real = C[j] @ proj
+            np.matmul(Lws, kick, out=buf)
+            y += buf
+        out.append(2 * (V1[s] @ y).real)
+    return np.concatenate(out, axis=0)
