@@ -1,0 +1,125 @@
+"""Gyroscopic (coupled) damping through the per-speed state modes, against direct methods (issue 17).
+
+The ISM's receptances T(ω) = (K − ω²M + jωC_p)⁻¹ and the Floquet propagator of the
+constant part come from one eigen-decomposition of the 2n × 2n state matrix per speed
+(gearframe.solvers.state_modes). References, computed independently on the same
+reduced problems: per-harmonic linear solves, the ISM with the per-harmonic inverses
+of CoupledTransfer, and the per-problem Floquet evaluation (scipy expm + products).
+
+Model: the single-stage spur unit with a heavy overhung disk (I_p = 3 kg m²,
+tests/rotordynamics/test_gyroscopic_run.py): Ω ΦᵀGΦ exceeds the modal damping there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+
+import numpy as np
+import pytest
+
+from gearframe.analysis.reduction import reduced_system
+from gearframe.solvers import get
+from gearframe.solvers.coupled_transfer import CoupledTransfer, modal_damping_matrices
+from gearframe.solvers.modal import modal_form
+
+from ..rotordynamics.test_gyroscopic_run import spur_with_disk
+
+sm = importlib.import_module("gearframe.solvers.state_modes")
+fl = importlib.import_module("gearframe.solvers.floquet")
+
+SPEEDS = (400.0, 1200.0, 1600.0)  # rad/s
+
+
+def rel(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(a - b).max() / np.abs(b).max())
+
+
+@pytest.fixture(scope="module")
+def problems():
+    b = reduced_system(spur_with_disk())
+    return [b.at_speed(s) for s in SPEEDS]
+
+
+def _without_gyroscopics(p):
+    return dataclasses.replace(p, damping=np.diag(np.diag(p.damping)))
+
+
+def test_state_space_receptances_equal_direct_solves(problems):
+    mf = modal_form(problems[0])
+    C = modal_damping_matrices(mf, problems)
+    assert C is not None
+    K = 40
+    om = 2 * np.pi * np.arange(K + 1)[None, :] / np.array([p.period for p in problems])[:, None]
+    modes = sm.state_modes(mf.m, mf.k, C)
+    assert modes is not None
+    T = sm.StateSpaceTransfer(modes, mf.m, om)
+    rng = np.random.default_rng(1)
+    n = mf.k.size
+    X = rng.standard_normal((len(problems), n, K + 1)) + 1j * rng.standard_normal((len(problems), n, K + 1))
+    ref = np.empty_like(X)
+    for p in range(len(problems)):
+        for k in range(K + 1):
+            A = np.diag(mf.k) - om[p, k] ** 2 * np.diag(mf.m) + 1j * om[p, k] * C[p]
+            ref[p, :, k] = np.linalg.solve(A, X[p, :, k])
+    assert rel(T * X, ref) < 1e-10
+    left, right = rng.standard_normal((2, n)), rng.standard_normal((n, 3))
+    H = T.sandwich(left, right)  # (P, 2, 3, K+1)
+    ref_H = np.einsum("an,pnbk->pabk", left, np.stack([T * right[None, :, b, None] for b in range(3)], axis=2))
+    assert rel(H, ref_H) < 1e-12
+    assert rel(T[1:] * X[1:], ref[1:]) < 1e-10
+
+
+def test_ism_through_state_modes_equals_coupled_transfer(problems, monkeypatch):
+    ism = get("ism")
+    opts = dict(tolerance=1e-12, max_iterations=400, stability=False, threads=1)
+    fast = ism.solve_batch(problems, **opts)
+    monkeypatch.setattr(sm, "MAX_CONDITION", 0.0)  # every V_p "ill conditioned": the n×n inverses
+    assert sm.coupled_receptances(modal_form(problems[0]), modal_damping_matrices(modal_form(problems[0]), problems),
+                                  np.ones((3, 2))).__class__ is CoupledTransfer
+    ref = ism.solve_batch(problems, **opts)
+    basile = ism.solve_batch([_without_gyroscopics(p) for p in problems], **opts)
+    for a, b, c in zip(fast, ref, basile):
+        assert a.converged and b.converged
+        assert rel(a.response, b.response) < 1e-8
+        assert rel(c.response, b.response) > 1e-3  # the skew term matters on this model
+
+
+def test_floquet_batch_with_gyroscopics_equals_per_problem(problems):
+    batch = fl.floquet_batch(problems)
+    single = [fl.floquet(p) for p in problems]
+    basile = fl.floquet_batch([_without_gyroscopics(p) for p in problems])
+    for a, b, c in zip(batch, single, basile):
+        assert abs(a.spectral_radius / b.spectral_radius - 1) < 1e-10
+        assert a.stable == b.stable
+        assert np.abs(a.multipliers - b.multipliers).max() < 1e-9 * b.spectral_radius
+        moved = np.abs(b.multipliers[:, None] - c.multipliers[None, :]).min(axis=1).max()
+        assert moved > 1e-3  # the skew term moves multipliers (not always the largest)
+
+
+def test_ill_conditioned_state_modes_are_refused():
+    # a critically damped mode (c = 2√(km)) has a defective state matrix: no usable V
+    m, k = np.array([1.0, 1.0]), np.array([1e4, 4e4])
+    C = np.array([[[200.0, 1e-9], [-1e-9, 10.0]]])
+    assert sm.state_modes(m, k, C) is None
+    C[0, 0, 0] = 20.0
+    assert sm.state_modes(m, k, C) is not None
+
+
+@pytest.mark.slow
+def test_type_a_gyroscopic_state_modes_equal_direct_methods(monkeypatch):
+    import gearframe as gf
+
+    b = reduced_system(gf.load("type_a_spur"))
+    assert b.gyroscopic is not None  # the default [operation] gyroscopic = true
+    probs = [b.at_speed(s) for s in (300.0, 1500.0)]
+    opts = dict(tolerance=1e-12, max_iterations=400, stability=False, threads=1)
+    fast = get("ism").solve_batch(probs, **opts)
+    radii = [r.spectral_radius for r in fl.floquet_batch(probs)]
+    ref_radii = [fl.floquet(p).spectral_radius for p in probs]
+    monkeypatch.setattr(sm, "MAX_CONDITION", 0.0)
+    ref = get("ism").solve_batch(probs, **opts)
+    for a, r in zip(fast, ref):
+        assert a.converged and r.converged
+        assert rel(a.response, r.response) < 1e-8
+    np.testing.assert_allclose(radii, ref_radii, rtol=1e-10)
