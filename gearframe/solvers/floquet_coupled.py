@@ -11,6 +11,8 @@ y₁ = W₁ z (W₁ the matching rows of V⁻¹). One step is then
 
     y₁ ← e^{λ₁ Δt} y₁;   y₁ += (W₁,bot M⁻¹ L) C_j (−Δt/ω_c) Re(2 R V₁,top y₁)
 
+(stored transposed, so both products with the channel are real matrix products).
+
 the products of the per-problem Strang evaluation (:func:`.floquet.floquet`), the same
 approximation, for every speed of the batch at once. None when a state mode is real
 (overdamped) or V_p ill conditioned: the caller falls back to :func:`.floquet.floquet`.
@@ -56,24 +58,29 @@ def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.nda
     V1 = np.take_along_axis(modes.V, sel[:, None, :], axis=2)  # (P, 2n, n)
     W1 = np.take_along_axis(modes.W, sel[:, :, None], axis=1)  # (P, n, 2n)
     L, C, R = channel
-    Rv = 2 * (R.astype(complex) @ V1[:, :n, :])  # (P, q', n): R top = Re(Rv y₁)
-    Lw = W1[:, :, n:] @ (L / m[:, None]).astype(complex)  # (P, n, q)
+    # transposed layout yᵀ (P, 2n columns, n modes): its float view interleaves (Re, Im) of each
+    # mode, so the projection Re(R_v y) and the real kick are real matrix products on that view
+    RvT = 2 * np.swapaxes(R.astype(complex) @ V1[:, :n, :], 1, 2)  # (P, n, q'): R top = Re(Rv y₁)
+    Rr = np.empty((RvT.shape[0], 2 * n, RvT.shape[2]))
+    Rr[:, 0::2], Rr[:, 1::2] = RvT.real, -RvT.imag
+    LwT = np.ascontiguousarray(np.swapaxes(W1[:, :, n:] @ (L / m[:, None]).astype(complex), 1, 2))  # (P, q, n)
+    LwTf = LwT.view(float)  # (P, q, 2n)
+    CT = np.ascontiguousarray(np.swapaxes(C, 1, 2))  # (N, q', q)
     dt = np.array([p.period for p in problems]) / p0.n_samples
     out = []
     for lo in range(0, len(problems), chunk):
         s = slice(lo, lo + chunk)
-        step = np.exp(lam[s] * dt[s, None])[:, :, None]  # (P', n, 1)
+        step = np.exp(lam[s] * dt[s, None])[:, None, :]  # (P', 1, n): Q in the state modes
         scale = (-dt[s] / wc)[:, None, None]
-        y = W1[s].copy()  # z = I
-        Rvs, Lws = Rv[s], Lw[s]
-        buf = np.empty_like(y)  # preallocated: temporaries of this size would be mapped anew every step
-        kick = np.zeros((y.shape[0], Lws.shape[2], y.shape[2]), dtype=complex)
+        yT = np.ascontiguousarray(np.swapaxes(W1[s], 1, 2))  # z = I
+        yf = yT.view(float)  # (P', 2n, 2n)
+        Rrs, Lws = Rr[s], LwTf[s]
+        buf = np.empty_like(yf)  # preallocated: temporaries of this size would be mapped anew every step
         for j in range(C.shape[0]):
-            np.multiply(y, step, out=y)
-            proj = (Rvs @ y).real  # (P', q', 2n): R top
+            yT *= step
+            proj = yf @ Rrs  # (P', 2n, q'): (R top)ᵀ
             proj *= scale
-            kick.real = C[j] @ proj
-            np.matmul(Lws, kick, out=buf)
-            y += buf
-        out.append(2 * (V1[s] @ y).real)
+            np.matmul(proj @ CT[j], Lws, out=buf)  # kick ŷ += M⁻¹-weighted L C_j R top, real on the view
+            yf += buf
+        out.append(2 * (V1[s] @ np.swapaxes(yT, 1, 2)).real)
     return np.concatenate(out, axis=0)
