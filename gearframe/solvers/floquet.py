@@ -286,7 +286,7 @@ def _modal_recurrence(m: np.ndarray, c: np.ndarray, k: np.ndarray, wc: float, dt
     return np.concatenate(out, axis=0)
 
 
-def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[FloquetResult]:
+def floquet_batch(problems: list[ParametricProblem], substeps: int = 1, modes=None) -> list[FloquetResult]:  # noqa: ANN001
     """Floquet multipliers of problems that differ only in period (a sweep's speeds), batched.
 
     Same Strang splitting as :func:`floquet` (around the constant part, exact
@@ -295,12 +295,13 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     (:func:`_mesh_channel`): each step costs O(P n (n + q)) whatever N. Problems
     whose damping differs (a speed-dependent velocity matrix) are batched by
     equal damping, unless some damping is not diagonal (gyroscopic Ω ΦᵀGΦ): then one batch
-    in the per-speed state modes (:mod:`.floquet_coupled`). Falls back to :func:`floquet` per problem when M, C, K are not
+    in the per-speed state modes (:mod:`.floquet_coupled`; ``modes``: their
+    :class:`~.state_modes.StateModes` if already computed, e.g. by the ISM). Falls back to :func:`floquet` per problem when M, C, K are not
     diagonal or ``substeps`` > 1.
     """
     if not problems:
         return []
-    coupled = _coupled_batch(problems, substeps)
+    coupled = _coupled_batch(problems, substeps, modes)
     if coupled is not None:
         return coupled
     groups: dict[bytes, list[int]] = {}
@@ -326,7 +327,7 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1) -> list[
     return [_result(Zp) for Zp in Z]
 
 
-def _coupled_batch(problems: list[ParametricProblem], substeps: int) -> list[FloquetResult] | None:
+def _coupled_batch(problems: list[ParametricProblem], substeps: int, modes=None) -> list[FloquetResult] | None:  # noqa: ANN001
     """The batch through :func:`.floquet_coupled.coupled_monodromies` when M, K are diagonal and some
     damping is not (a gyroscopic velocity matrix); None otherwise or when its state modes do not apply."""
     from .floquet_coupled import coupled_monodromies
@@ -335,7 +336,7 @@ def _coupled_batch(problems: list[ParametricProblem], substeps: int) -> list[Flo
     if substeps != 1 or not all(_is_diag(A) for A in (p0.mass, p0.stiffness)) \
             or all(_is_diag(p.damping) for p in problems):
         return None
-    Z = coupled_monodromies(problems, _mesh_channel(p0))
+    Z = coupled_monodromies(problems, _mesh_channel(p0), modes=modes)
     return None if Z is None else [_result(Zp) for Zp in Z]
 
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .problem import ParametricProblem
-from .state_modes import state_modes
+from .state_modes import StateModes, state_modes
 
 __all__ = ["coupled_monodromies"]
 
@@ -38,17 +38,19 @@ def _paired(lam: np.ndarray, n: int) -> np.ndarray | None:
 
 
 def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.ndarray, np.ndarray, np.ndarray],
-                        chunk: int = 32) -> np.ndarray | None:
+                        chunk: int = 32, modes: StateModes | None = None) -> np.ndarray | None:
     """Monodromies (P, 2n, 2n) of the scaled state [δ, δ̇/ω_c] for problems with diagonal M, K.
 
     The problems differ in period and damping only; ``channel`` is the mesh channel of
-    the first (:func:`.floquet._mesh_channel`). None when the state modes do not apply.
+    the first (:func:`.floquet._mesh_channel`); ``modes`` their state modes with the ω_c of
+    :func:`.state_modes.state_modes` (computed when None). None when the state modes do not apply.
     """
     p0 = problems[0]
     n = p0.n_dof
     m, k = np.diag(p0.mass), np.diag(p0.stiffness)
     wc = float(np.sqrt(max(abs(k.sum()), 1e-300) / m.sum()))
-    modes = state_modes(m, k, np.stack([p.damping for p in problems]), wc)
+    if modes is None or modes.wc != wc or modes.lam.shape != (len(problems), 2 * n):
+        modes = state_modes(m, k, np.stack([p.damping for p in problems]), wc)
     if modes is None:
         return None
     sel = _paired(modes.lam, n)

@@ -66,8 +66,10 @@ from .spectral import (
     synthesis,
     weights,
 )
-from .state_modes import StateSpaceTransfer, coupled_receptances, state_modes
+from .state_modes import StateSpaceTransfer, coupled_receptances
 
+#: memory per batch for the n × n receptances of CoupledTransfer [bytes]; larger batches are split
+_COUPLED_BYTES = 2.56e8
 #: an iterate whose mean square grows by this factor over the initial one is divergent
 _DIVERGENCE = 1e8
 
@@ -94,13 +96,6 @@ def _threads(requested: int, n_problems: int) -> int:
     if requested > 0:
         return max(1, min(requested, n_problems))
     return 2 if n_problems >= 32 and (os.cpu_count() or 1) >= 2 else 1
-
-
-def _state_modes_apply(problems: list[ParametricProblem]) -> bool:
-    """True when the coupled receptances of ``problems`` come from their state modes (no n² K storage)."""
-    mf = modal_form(problems[0])
-    C = modal_damping_matrices(mf, problems)
-    return C is None or state_modes(mf.m, mf.k, C) is not None
 
 
 class _ReducedMap:
@@ -191,16 +186,9 @@ class IterativeSpectralMethod(PeriodicSolver):
                 raise InputError("solve_batch needs problems that differ only in period and force", f"problems[{i}]")
         opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
         workers = _threads(opts["threads"], len(problems))
-        varying = any(not np.array_equal(problems[0].damping, p.damping) for p in problems[1:])
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
-            if not varying or _state_modes_apply(batch):
-                return self._run(batch, **opts)
-            # speed-dependent (gyroscopic) damping without usable state modes: matrix receptances per
-            # speed, in chunks of <= 256 MB
-            n, N = batch[0].n_dof, batch[0].n_samples
-            chunk = max(1, int(2.56e8 // (16 * n * n * (N // 2 + 1))))
-            return [s for i in range(0, len(batch), chunk) for s in self._run(batch[i:i + chunk], **opts)]
+            return self._run(batch, **opts)
 
         if workers == 1:
             return run(problems)
@@ -232,8 +220,15 @@ class IterativeSpectralMethod(PeriodicSolver):
         om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
         Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
         Cg = modal_damping_matrices(mf, problems)  # gyroscopic (skew) coupling: coupled receptances
+        modes = None
         if Cg is not None:
             Tf = coupled_receptances(mf, Cg, om)
+            if isinstance(Tf, StateSpaceTransfer):
+                modes = None if mf.transformed else Tf.modes  # shared with the Floquet recurrence
+            else:  # per-harmonic n × n inverses: in chunks of <= 256 MB
+                chunk = max(1, int(_COUPLED_BYTES // (16 * Tf.T[0].size)))
+                if len(problems) > chunk:
+                    return [s for i in range(0, len(problems), chunk) for s in self._iterate(problems[i:i + chunk], **o)]
         thr = o["energy_threshold"]
 
         def filt(D: np.ndarray) -> np.ndarray:
@@ -340,7 +335,7 @@ class IterativeSpectralMethod(PeriodicSolver):
             active[idx[done | bad]] = False
         D = X if sub is None else lin.modal(X)
         out: list[Solution] = []
-        floquets = floquet_batch(problems, o["floquet_substeps"]) if o["stability"] else None
+        floquets = floquet_batch(problems, o["floquet_substeps"], modes) if o["stability"] else None
         for i, p in enumerate(problems):
             q = synthesis(D[i], N)
             resp = mf.to_problem(q)

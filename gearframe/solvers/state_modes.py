@@ -75,10 +75,14 @@ class StateSpaceTransfer:
         self.Vt = np.ascontiguousarray(modes.V[:, :n, :])  # (P, n, 2n): δ = V_top y
         self.Wb = np.ascontiguousarray(modes.W[:, :, n:] / (m[None, None, :] * modes.wc))  # (P, 2n, n): y ← f
         self.shape = (om.shape[0], n, om.shape[1])
+        self._R: np.ndarray | None = None
 
     def _resolvent(self) -> np.ndarray:
-        """(jω_k − λ_r)⁻¹ (P, 2n, K+1)."""
-        return 1.0 / (1j * self.om[:, None, :] - self.modes.lam[:, :, None])
+        """(jω_k − λ_r)⁻¹ (P, 2n, K+1), computed once."""
+        if self._R is None:
+            R = 1j * self.om[:, None, :] - self.modes.lam[:, :, None]
+            self._R = np.divide(1.0, R, out=R)
+        return self._R
 
     def __mul__(self, X: np.ndarray) -> np.ndarray:
         X = np.broadcast_to(X, self.shape)

@@ -78,6 +78,10 @@ def test_ism_through_state_modes_equals_coupled_transfer(problems, monkeypatch):
     assert sm.coupled_receptances(modal_form(problems[0]), modal_damping_matrices(modal_form(problems[0]), problems),
                                   np.ones((3, 2))).__class__ is CoupledTransfer
     ref = ism.solve_batch(problems, **opts)
+    ism_module = importlib.import_module("gearframe.solvers.ism")
+    monkeypatch.setattr(ism_module, "_COUPLED_BYTES", 1.0)  # one problem per CoupledTransfer batch
+    split = ism.solve_batch(problems, **opts)
+    assert all(np.array_equal(a.response, b.response) for a, b in zip(split, ref))
     basile = ism.solve_batch([_without_gyroscopics(p) for p in problems], **opts)
     for a, b, c in zip(fast, ref, basile):
         assert a.converged and b.converged
