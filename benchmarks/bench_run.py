@@ -21,11 +21,11 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
 import time
 import warnings
 
 import numpy as np
+from _timing import timed, write_json
 
 import gearframe as gf
 
@@ -41,9 +41,8 @@ SPEEDS = np.linspace(10.0, 1600.0, 160)
 
 
 def _timed(fn):  # noqa: ANN001, ANN202
-    t0 = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t0, out
+    wall, _, out = timed(fn)
+    return wall, out
 
 
 def _raw(name: str) -> dict:
@@ -167,10 +166,7 @@ def main(argv=None) -> dict:  # noqa: ANN001
     res = {"solvers": solver_comparison(args.units, quick=args.quick), "scaling": ism_scaling(args.quick)}
     res["total_s"] = time.perf_counter() - t0
     print(f"bench_run total {res['total_s']:.0f} s")
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=1)
-    return res
+    return write_json(res, args.json)
 
 
 if __name__ == "__main__":

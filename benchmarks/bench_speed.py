@@ -6,6 +6,9 @@ Not a timed test. ``python benchmarks/bench_speed.py [--json out.json]``.
    end to end with the ISM's default threads (2 on a 2-core machine) and with
    ``threads=1``; the same without stability; the Floquet recurrence alone, old
    (top, bot) state algebra vs the modes' eigen-coordinates, on the same 160 problems.
+3. (issue 17, session 3; ``--gyroscopic`` runs only this) the same type A run with
+   ``[operation] gyroscopic`` on, off, and "before" (the previous coupled-damping path),
+   with the largest SF(TE) difference and the stable flags, on vs before.
 2. ``gf.load`` + ``gf.modal`` of every catalog unit, warm (imports done, a fresh
    ``gf.load`` each call, best of 3), with the full quasi-static analysis it no longer
    runs timed alongside.
@@ -18,22 +21,18 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import os
-import time
 import warnings
 
 import numpy as np
+from _timing import timed, write_json
 
 import gearframe as gf
 
 SPEEDS = np.linspace(10.0, 1600.0, 160)
 
 
-def _timed(fn):  # noqa: ANN001, ANN202
-    w, c = time.perf_counter(), time.process_time()
-    out = fn()
-    return time.perf_counter() - w, time.process_time() - c, out
+_timed = timed
 
 
 def type_a(name: str = "type_a_spur") -> dict:
@@ -85,19 +84,66 @@ def modal_warm() -> dict:
     return out
 
 
+def type_a_gyroscopic(name: str = "type_a_spur") -> dict:
+    """Issue 17 session 3: type A, 160 speeds, default options, ``[operation] gyroscopic`` on / off / before.
+
+    "before" is the previous treatment of the per-speed velocity matrix C + Ω ΦᵀGΦ, run in
+    the same process: the ISM with n × n receptance inverses per harmonic (CoupledTransfer)
+    and Floquet per problem (scipy expm + products). It is selected by refusing every state
+    mode (``state_modes.MAX_CONDITION = 0``), which is exactly the fallback path.
+    """
+    import copy
+
+    sm = importlib.import_module("gearframe.solvers.state_modes")
+    raw = copy.deepcopy(gf.load(name).raw)
+    models = {}
+    for gyro in (True, False):
+        r = copy.deepcopy(raw)
+        r["operation"]["gyroscopic"] = gyro
+        models[gyro] = gf.load(r)
+        gf.run(models[gyro], SPEEDS[:2])  # warm-up: assembly, modes, quasi-static excitations (cached)
+    res: dict = {"load_before": os.getloadavg()[0]}
+    out = {}
+    limit = sm.MAX_CONDITION
+    for label, gyro, cond in [("on", True, limit), ("off", False, limit), ("before", True, 0.0)]:
+        sm.MAX_CONDITION = cond
+        try:
+            w, c, ds = _timed(lambda: gf.run(models[gyro], SPEEDS))  # noqa: B023
+        finally:
+            sm.MAX_CONDITION = limit
+        out[label] = ds
+        res[label] = {"wall_s": w, "cpu_s": c, "unstable": int((~ds.stable.values).sum()),
+                      "load": os.getloadavg()[0]}
+        print(f"{name} 160 speeds gyroscopic {label:7s} wall {w:7.2f} s  cpu {c:7.2f} s  "
+              f"load {res[label]['load']:.1f}", flush=True)
+    on, before, off = out["on"], out["before"], out["off"]
+    res["max_rel_sf_te_on_vs_before"] = float(np.abs(on.sf_te.values / before.sf_te.values - 1).max())
+    res["same_stable_flags"] = bool(np.array_equal(on.stable.values, before.stable.values))
+    res["max_rel_sf_te_on_vs_off"] = float(np.abs(on.sf_te.values / off.sf_te.values - 1).max())
+    for k in ("wall", "cpu"):
+        res[f"{k}_ratio_before_over_on"] = res["before"][f"{k}_s"] / res["on"][f"{k}_s"]
+        res[f"{k}_ratio_on_over_off"] = res["on"][f"{k}_s"] / res["off"][f"{k}_s"]
+    print(f"ratios: before/on wall {res['wall_ratio_before_over_on']:.2f} cpu {res['cpu_ratio_before_over_on']:.2f}; "
+          f"on/off wall {res['wall_ratio_on_over_off']:.2f} cpu {res['cpu_ratio_on_over_off']:.2f}; "
+          f"max |dSF(TE)| on vs before {res['max_rel_sf_te_on_vs_before']:.1e}, same stable flags {res['same_stable_flags']}; "
+          f"on vs off SF(TE) {res['max_rel_sf_te_on_vs_off']:.1e}", flush=True)
+    return res
+
+
 def main(argv=None) -> dict:  # noqa: ANN001
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", default=None)
     ap.add_argument("--skip-type-a", action="store_true")
+    ap.add_argument("--gyroscopic", action="store_true", help="only item 3: gyroscopic on / off / before")
     args = ap.parse_args(argv)
     warnings.filterwarnings("ignore")
+    if args.gyroscopic:
+        return write_json({"gyroscopic": type_a_gyroscopic()}, args.json)
     res = {"modal": modal_warm()}
     if not args.skip_type_a:
         res["type_a"] = type_a()
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=1)
-    return res
+        res["gyroscopic"] = type_a_gyroscopic()
+    return write_json(res, args.json)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 PLUGIN = ROOT / "plugins" / "gearframe-waviness"
 SCANNED = [ROOT / "gearframe", ROOT / "tests", ROOT / "dashboards", ROOT / "benchmarks", PLUGIN]
-FIRST_PARTY = {"gearframe", "tests", "gearframe_waviness", "conftest", "cases", "_pairs", "_assembly", "gfw_cases"}
+FIRST_PARTY = {"gearframe", "tests", "gearframe_waviness", "conftest", "cases", "_pairs", "_assembly", "gfw_cases",
+               "_timing"}
 #: modules that only reference-data generators import, run once in their own environment, never by
 #: the tests (which read their output as committed data): ``ross`` (ross-rotordynamics 2.3.0) in
 #: tests/data/make_ross_campbell.py and tests/data/ross_rao/generate.py
