@@ -123,7 +123,10 @@ class _ReducedMap:
             self.H = Tf.sandwich(self.QRt, QL)
         elif q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
             self.H = np.stack([self.QRt @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)
-        self.u0 = self.QRt @ (Tf * F)  # (P, q', K+1)
+        if isinstance(Tf, StateSpaceTransfer):
+            self.u0 = Tf.left(self.QRt, F)  # (P, q', K+1)
+        else:
+            self.u0 = self.QRt @ (Tf * F)
 
     def Z(self, u: np.ndarray) -> np.ndarray:
         """Σ_s B_s (ΔK_s ⊗ u): (P', q', K+1) → (P', q, K+1)."""

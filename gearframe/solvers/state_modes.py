@@ -92,6 +92,12 @@ class StateSpaceTransfer:
 
     __rmul__ = __mul__
 
+    def left(self, left: np.ndarray, X: np.ndarray) -> np.ndarray:
+        """left (q', n) applied to T * X: (P, q', K+1), without the (P, n, K+1) intermediate."""
+        Y = self.Wb @ np.broadcast_to(X, self.shape).astype(complex, copy=False)
+        Y *= self._resolvent()
+        return (left.astype(complex) @ self.Vt) @ Y
+
     def sandwich(self, left: np.ndarray, right: np.ndarray) -> np.ndarray:
         """H[p, a, b, k] = Σ left[a, :] T[p](ω_k) right[:, b] for left (q', n), right (n, q)."""
         A = left.astype(complex) @ self.Vt  # (P, q', 2n)

@@ -68,6 +68,7 @@ def test_state_space_receptances_equal_direct_solves(problems):
     ref_H = np.einsum("an,pnbk->pabk", left, np.stack([T * right[None, :, b, None] for b in range(3)], axis=2))
     assert rel(H, ref_H) < 1e-12
     assert rel(T[1:] * X[1:], ref[1:]) < 1e-10
+    assert rel(T.left(left, X), np.einsum("an,pnk->pak", left, ref)) < 1e-10
 
 
 def test_ism_through_state_modes_equals_coupled_transfer(problems, monkeypatch):
