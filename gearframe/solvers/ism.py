@@ -221,10 +221,11 @@ class IterativeSpectralMethod(PeriodicSolver):
             K = min(K, int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9)))
         periods = np.array([p.period for p in problems])
         om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
-        Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
         Cg = modal_damping_matrices(mf, problems)  # gyroscopic (skew) coupling: coupled receptances
         modes = None
-        if Cg is not None:
+        if Cg is None:
+            Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
+        else:
             Tf = coupled_receptances(mf, Cg, om)
             if isinstance(Tf, StateSpaceTransfer):
                 modes = None if mf.transformed else Tf.modes  # shared with the Floquet recurrence
