@@ -84,7 +84,7 @@ def modal_warm() -> dict:
     return out
 
 
-def type_a_gyroscopic(name: str = "type_a_spur") -> dict:
+def type_a_gyroscopic(name: str = "type_a_spur", before: bool = True) -> dict:
     """Issue 17 session 3: type A, 160 speeds, default options, ``[operation] gyroscopic`` on / off / before.
 
     "before" is the previous treatment of the per-speed velocity matrix C + Ω ΦᵀGΦ, run in
@@ -105,7 +105,8 @@ def type_a_gyroscopic(name: str = "type_a_spur") -> dict:
     res: dict = {"load_before": os.getloadavg()[0]}
     out = {}
     limit = sm.MAX_CONDITION
-    for label, gyro, cond in [("on", True, limit), ("off", False, limit), ("before", True, 0.0)]:
+    cases = [("on", True, limit), ("off", False, limit)] + ([("before", True, 0.0)] if before else [])
+    for label, gyro, cond in cases:
         sm.MAX_CONDITION = cond
         try:
             w, c, ds = _timed(lambda: gf.run(models[gyro], SPEEDS))  # noqa: B023
@@ -116,13 +117,19 @@ def type_a_gyroscopic(name: str = "type_a_spur") -> dict:
                       "load": os.getloadavg()[0]}
         print(f"{name} 160 speeds gyroscopic {label:7s} wall {w:7.2f} s  cpu {c:7.2f} s  "
               f"load {res[label]['load']:.1f}", flush=True)
-    on, before, off = out["on"], out["before"], out["off"]
+    on, off = out["on"], out["off"]
+    res["max_rel_sf_te_on_vs_off"] = float(np.abs(on.sf_te.values / off.sf_te.values - 1).max())
+    res["cpu_ratio_on_over_off"] = res["on"]["cpu_s"] / res["off"]["cpu_s"]
+    res["wall_ratio_on_over_off"] = res["on"]["wall_s"] / res["off"]["wall_s"]
+    if not before:
+        print(f"ratios: on/off wall {res['wall_ratio_on_over_off']:.2f} cpu {res['cpu_ratio_on_over_off']:.2f}; "
+              f"on vs off SF(TE) {res['max_rel_sf_te_on_vs_off']:.1e}", flush=True)
+        return res
+    before = out["before"]
     res["max_rel_sf_te_on_vs_before"] = float(np.abs(on.sf_te.values / before.sf_te.values - 1).max())
     res["same_stable_flags"] = bool(np.array_equal(on.stable.values, before.stable.values))
-    res["max_rel_sf_te_on_vs_off"] = float(np.abs(on.sf_te.values / off.sf_te.values - 1).max())
     for k in ("wall", "cpu"):
         res[f"{k}_ratio_before_over_on"] = res["before"][f"{k}_s"] / res["on"][f"{k}_s"]
-        res[f"{k}_ratio_on_over_off"] = res["on"][f"{k}_s"] / res["off"][f"{k}_s"]
     print(f"ratios: before/on wall {res['wall_ratio_before_over_on']:.2f} cpu {res['cpu_ratio_before_over_on']:.2f}; "
           f"on/off wall {res['wall_ratio_on_over_off']:.2f} cpu {res['cpu_ratio_on_over_off']:.2f}; "
           f"max |dSF(TE)| on vs before {res['max_rel_sf_te_on_vs_before']:.1e}, same stable flags {res['same_stable_flags']}; "
@@ -135,14 +142,15 @@ def main(argv=None) -> dict:  # noqa: ANN001
     ap.add_argument("--json", default=None)
     ap.add_argument("--skip-type-a", action="store_true")
     ap.add_argument("--gyroscopic", action="store_true", help="only item 3: gyroscopic on / off / before")
+    ap.add_argument("--no-before", action="store_true", help="item 3 without the (slow) previous path")
     args = ap.parse_args(argv)
     warnings.filterwarnings("ignore")
     if args.gyroscopic:
-        return write_json({"gyroscopic": type_a_gyroscopic()}, args.json)
+        return write_json({"gyroscopic": type_a_gyroscopic(before=not args.no_before)}, args.json)
     res = {"modal": modal_warm()}
     if not args.skip_type_a:
         res["type_a"] = type_a()
-        res["gyroscopic"] = type_a_gyroscopic()
+        res["gyroscopic"] = type_a_gyroscopic(before=not args.no_before)
     return write_json(res, args.json)
 
 
