@@ -302,7 +302,8 @@ class IterativeSpectralMethod(PeriodicSolver):
                 break
             idx = np.nonzero(active)[0]
             full = idx.size == P
-            Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
+            if sub is None:  # the reduced map selects its own receptances
+                Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
             Xold = X if full else X[idx]
             EX_old = EX if full else EX[idx]
             Xnew = step(Xold)  # eq. (26)

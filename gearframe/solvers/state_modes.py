@@ -108,9 +108,7 @@ class StateSpaceTransfer:
 
     def __getitem__(self, idx) -> StateSpaceTransfer:  # noqa: ANN001
         md = self.modes
-        sub = StateSpaceTransfer(StateModes(md.lam[idx], md.V[idx], md.W[idx], md.wc), self.m, self.om[idx])
-        sub._R = None if self._R is None else self._R[idx]
-        return sub
+        return StateSpaceTransfer(StateModes(md.lam[idx], md.V[idx], md.W[idx], md.wc), self.m, self.om[idx])
 
 
 def coupled_receptances(mf, C: np.ndarray, om: np.ndarray):  # noqa: ANN001, ANN201
