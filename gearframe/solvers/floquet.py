@@ -294,10 +294,10 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1, modes=No
     every speed at once through the low-rank mesh channel ΔK = L C_j R
     (:func:`_mesh_channel`): each step costs O(P n (n + q)) whatever N. Problems
     whose damping differs (a speed-dependent velocity matrix) are batched by
-    equal damping, unless some damping is not diagonal (gyroscopic Ω ΦᵀGΦ): then one batch
-    in the per-speed state modes (:mod:`.floquet_coupled`; ``modes``: their
-    :class:`~.state_modes.StateModes` if already computed, e.g. by the ISM). Falls back to :func:`floquet` per problem when M, C, K are not
-    diagonal or ``substeps`` > 1.
+    equal damping, unless some damping is not diagonal (gyroscopic Ω ΦᵀGΦ): then one
+    batch in the per-speed state modes (:mod:`.floquet_coupled`; ``modes``: their
+    :class:`~.state_modes.StateModes` if already computed, e.g. by the ISM). Falls back
+    to :func:`floquet` per problem when M, C, K are not diagonal or ``substeps`` > 1.
     """
     if not problems:
         return []

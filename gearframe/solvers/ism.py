@@ -53,7 +53,7 @@ import scipy.fft as sfft
 from ..errors import InputError
 from ..plugins.base import Param, Solution
 from .common import PeriodicSolver, check_problem, contact_info
-from .coupled_transfer import modal_damping_matrices
+from .coupled_transfer import CoupledTransfer, modal_damping_matrices
 from .floquet import floquet_batch
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
@@ -66,7 +66,7 @@ from .spectral import (
     synthesis,
     weights,
 )
-from .state_modes import StateSpaceTransfer, coupled_receptances
+from .state_modes import StateSpaceTransfer, state_modes
 
 #: memory per batch for the n × n receptances of CoupledTransfer [bytes]; larger batches are split
 _COUPLED_BYTES = 2.56e8
@@ -226,13 +226,15 @@ class IterativeSpectralMethod(PeriodicSolver):
         if Cg is None:
             Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
         else:
-            Tf = coupled_receptances(mf, Cg, om)
-            if isinstance(Tf, StateSpaceTransfer):
-                modes = None if mf.transformed else Tf.modes  # shared with the Floquet recurrence
-            else:  # per-harmonic n × n inverses: in chunks of <= 256 MB
-                chunk = max(1, int(_COUPLED_BYTES // (16 * Tf.T[0].size)))
+            sm = state_modes(mf.m, mf.k, Cg)
+            if sm is not None:  # exact, O(n) per harmonic (solvers/state_modes.py)
+                Tf = StateSpaceTransfer(sm, mf.m, om)
+                modes = None if mf.transformed else sm  # shared with the Floquet recurrence
+            else:  # ill-conditioned state modes: n × n inverses per harmonic, in memory-bounded chunks
+                chunk = max(1, int(_COUPLED_BYTES // (16 * mf.k.size**2 * (K + 1))))
                 if len(problems) > chunk:
                     return [s for i in range(0, len(problems), chunk) for s in self._iterate(problems[i:i + chunk], **o)]
+                Tf = CoupledTransfer(mf, Cg, om)
         thr = o["energy_threshold"]
 
         def filt(D: np.ndarray) -> np.ndarray:

@@ -110,14 +110,3 @@ class StateSpaceTransfer:
         md = self.modes
         return StateSpaceTransfer(StateModes(md.lam[idx], md.V[idx], md.W[idx], md.wc), self.m, self.om[idx])
 
-
-def coupled_receptances(mf, C: np.ndarray, om: np.ndarray):  # noqa: ANN001, ANN201
-    """Receptances of the modal form ``mf`` with full modal damping C (P, n, n) at ω (P, K+1).
-
-    :class:`StateSpaceTransfer` when the state modes are well conditioned, else the
-    per-harmonic inverses of :class:`~gearframe.solvers.coupled_transfer.CoupledTransfer`.
-    """
-    from .coupled_transfer import CoupledTransfer
-
-    modes = state_modes(mf.m, mf.k, C)
-    return CoupledTransfer(mf, C, om) if modes is None else StateSpaceTransfer(modes, mf.m, om)

@@ -20,7 +20,7 @@ import pytest
 
 from gearframe.analysis.reduction import reduced_system
 from gearframe.solvers import get
-from gearframe.solvers.coupled_transfer import CoupledTransfer, modal_damping_matrices
+from gearframe.solvers.coupled_transfer import modal_damping_matrices
 from gearframe.solvers.modal import modal_form
 
 from ..rotordynamics.test_gyroscopic_run import spur_with_disk
@@ -76,8 +76,8 @@ def test_ism_through_state_modes_equals_coupled_transfer(problems, monkeypatch):
     opts = dict(tolerance=1e-12, max_iterations=400, stability=False, threads=1)
     fast = ism.solve_batch(problems, **opts)
     monkeypatch.setattr(sm, "MAX_CONDITION", 0.0)  # every V_p "ill conditioned": the n×n inverses
-    assert sm.coupled_receptances(modal_form(problems[0]), modal_damping_matrices(modal_form(problems[0]), problems),
-                                  np.ones((3, 2))).__class__ is CoupledTransfer
+    mf = modal_form(problems[0])
+    assert sm.state_modes(mf.m, mf.k, modal_damping_matrices(mf, problems)) is None
     ref = ism.solve_batch(problems, **opts)
     ism_module = importlib.import_module("gearframe.solvers.ism")
     monkeypatch.setattr(ism_module, "_COUPLED_BYTES", 1.0)  # one problem per CoupledTransfer batch
