@@ -28,7 +28,11 @@ are the finite sums (30)–(32) over retained components, or zero-padded FFTs
 Modal form: when M and K are not diagonal, the problem is projected on the
 modes of K φ = ω² M φ and the damping is reduced to the diagonal of Φᵀ C Φ
 (Basile's hypothesis, §4.1); ``info["damping_coupling"]`` measures what was
-dropped (0 for modal or proportional damping).
+dropped (0 for modal or proportional damping). A speed-dependent damping that is
+not diagonal in the modes (gyroscopic Ω ΦᵀGΦ) is instead kept whole: the receptances
+of eq. (24) become matrices, applied exactly through each speed's state modes
+(:mod:`.state_modes`), or as per-harmonic n × n inverses (:mod:`.coupled_transfer`)
+when those modes are ill conditioned.
 
 The fixed point of the unfiltered iteration (``energy_threshold=0``) is exactly
 Hill's harmonic balance truncated at f_max (see :mod:`.hill`). Stability is
