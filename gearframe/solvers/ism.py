@@ -28,7 +28,11 @@ are the finite sums (30)–(32) over retained components, or zero-padded FFTs
 Modal form: when M and K are not diagonal, the problem is projected on the
 modes of K φ = ω² M φ and the damping is reduced to the diagonal of Φᵀ C Φ
 (Basile's hypothesis, §4.1); ``info["damping_coupling"]`` measures what was
-dropped (0 for modal or proportional damping).
+dropped (0 for modal or proportional damping). A speed-dependent damping that is
+not diagonal in the modes (gyroscopic Ω ΦᵀGΦ) is instead kept whole: the receptances
+of eq. (24) become matrices, applied exactly through each speed's state modes
+(:mod:`.state_modes`), or as per-harmonic n × n inverses (:mod:`.coupled_transfer`)
+when those modes are ill conditioned.
 
 The fixed point of the unfiltered iteration (``energy_threshold=0``) is exactly
 Hill's harmonic balance truncated at f_max (see :mod:`.hill`). Stability is
@@ -66,7 +70,10 @@ from .spectral import (
     synthesis,
     weights,
 )
+from .state_modes import StateSpaceTransfer, state_modes
 
+#: memory per batch for the n × n receptances of CoupledTransfer [bytes]; larger batches are split
+_COUPLED_BYTES = 2.56e8
 #: an iterate whose mean square grows by this factor over the initial one is divergent
 _DIVERGENCE = 1e8
 
@@ -116,9 +123,14 @@ class _ReducedMap:
         self.QRt = QR.T.astype(complex)  # (q', n)
         n = QL.shape[0]
         self.H = None
-        if q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
+        if isinstance(Tf, StateSpaceTransfer):  # coupled damping through the state modes: no n-sized temporaries
+            self.H = Tf.sandwich(self.QRt, QL)
+        elif q * q2 <= n:  # H[p, a, b, k] = Σ_n QR[n, a] T[p, n, k] QL[n, b]
             self.H = np.stack([self.QRt @ (Tf * QL[None, :, b, None]) for b in range(q)], axis=2)
-        self.u0 = self.QRt @ (Tf * F)  # (P, q', K+1)
+        if isinstance(Tf, StateSpaceTransfer):
+            self.u0 = Tf.left(self.QRt, F)  # (P, q', K+1)
+        else:
+            self.u0 = self.QRt @ (Tf * F)
 
     def Z(self, u: np.ndarray) -> np.ndarray:
         """Σ_s B_s (ΔK_s ⊗ u): (P', q', K+1) → (P', q, K+1)."""
@@ -183,10 +195,7 @@ class IterativeSpectralMethod(PeriodicSolver):
         workers = _threads(opts["threads"], len(problems))
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
-            # matrix receptances (gyroscopic, bearing damping, cross-coupled K) per speed: chunks of <= 256 MB
-            n, N = batch[0].n_dof, batch[0].n_samples
-            chunk = max(1, int(2.56e8 // (16 * n * n * (N // 2 + 1))))
-            return [s for i in range(0, len(batch), chunk) for s in self._run(batch[i:i + chunk], **opts)]
+            return self._run(batch, **opts)
 
         if workers == 1:
             return run(problems)
@@ -216,10 +225,20 @@ class IterativeSpectralMethod(PeriodicSolver):
             K = min(K, int(np.floor(o["n_f"] * p0.max_frequency * p0.period + 1e-9)))
         periods = np.array([p.period for p in problems])
         om = 2 * np.pi * np.arange(K + 1)[None, :] / periods[:, None]  # (P, K+1) [rad/s]
-        Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
-        Cg = modal_damping_matrices(mf, problems)  # gyroscopic (skew) coupling: matrix receptances
-        if Cg is not None:
-            Tf = CoupledTransfer(mf, Cg, om)
+        Cg = modal_damping_matrices(mf, problems)  # gyroscopic (skew) coupling: coupled receptances
+        modes = None
+        if Cg is None:
+            Tf = 1.0 / (mf.k[None, :, None] - om[:, None, :] ** 2 * mf.m[None, :, None] + 1j * om[:, None, :] * mf.c[None, :, None])
+        else:
+            sm = state_modes(mf.m, mf.k, Cg, ka=mf.stiffness_coupling)
+            if sm is not None:  # exact, O(n) per harmonic (solvers/state_modes.py)
+                Tf = StateSpaceTransfer(sm, mf.m, om)
+                modes = None if mf.transformed else sm  # shared with the Floquet recurrence
+            else:  # ill-conditioned state modes: n × n inverses per harmonic, in memory-bounded chunks
+                chunk = max(1, int(_COUPLED_BYTES // (16 * mf.k.size**2 * (K + 1))))
+                if len(problems) > chunk:
+                    return [s for i in range(0, len(problems), chunk) for s in self._iterate(problems[i:i + chunk], **o)]
+                Tf = CoupledTransfer(mf, Cg, om)
         thr = o["energy_threshold"]
 
         def filt(D: np.ndarray) -> np.ndarray:
@@ -289,7 +308,8 @@ class IterativeSpectralMethod(PeriodicSolver):
                 break
             idx = np.nonzero(active)[0]
             full = idx.size == P
-            Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
+            if sub is None:  # the reduced map selects its own receptances
+                Tf_act, F_act = (Tf, F) if full else (Tf[idx], F[idx])
             Xold = X if full else X[idx]
             EX_old = EX if full else EX[idx]
             Xnew = step(Xold)  # eq. (26)
@@ -326,7 +346,7 @@ class IterativeSpectralMethod(PeriodicSolver):
             active[idx[done | bad]] = False
         D = X if sub is None else lin.modal(X)
         out: list[Solution] = []
-        floquets = floquet_batch(problems, o["floquet_substeps"]) if o["stability"] else None
+        floquets = floquet_batch(problems, o["floquet_substeps"], modes) if o["stability"] else None
         for i, p in enumerate(problems):
             q = synthesis(D[i], N)
             resp = mf.to_problem(q)
