@@ -153,7 +153,7 @@ def quasi_static(model, samples: int | None = None) -> xr.Dataset:
     check_quasi_static(model, samples)
     system = assemble(model)
     require_restrained(system, "the quasi-static analysis")
-    exc = compute_excitations(system, samples)
+    exc = compute_excitations(system, samples, cells=False)
     ms = mean_system(system, samples)
 
     def stack(attr):

@@ -25,6 +25,7 @@ from ..solvers.problem import ContactModel, ParametricProblem
 from ..system import external
 from ..system import speed as speed_module
 from ..system.assemble import System, assemble
+from ..system.excitation import compute_excitations
 from ..system.gyroscopic import system_gyroscopic_matrix
 from ..system.mean import MeanSystem, mean_system
 from ..system.modal import modes as system_modes
@@ -204,6 +205,7 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
                                                _kinematic_inertial_force(system, exc, Phi, kinematic_inertia))
     contact_model = None
     if contact:
+        exc = compute_excitations(system)  # with the cell arrays (the mean system's may be streamed)
         contact_model = ContactModel(
             cell_vectors=[np.einsum("jck,kn->jcn", e.cell_vectors, Phi[me.dofs]) for me, e in
                           zip(system.meshes, exc.meshes)],
@@ -238,7 +240,7 @@ def _cell_linearisation(system: System, ms, Phi: np.ndarray, VPhi: np.ndarray, m
     X = X̄o + Φδ gives the force Φᵀ Σ_s [Σ_i k H (δe_i − V_i·X̄o) V_i + k_ms (V̂·X̄o) V̂].
     Each ΔK_s^φ(t) (N, m, m) is decomposed by an SVD into a_r(t) B_r.
     """
-    exc = ms.excitations
+    exc = compute_excitations(system)  # with the cell arrays (the mean system's may be streamed)
     N = exc.angle.size
     m = Phi.shape[1]
     mats, amps, freqs = [], [], []

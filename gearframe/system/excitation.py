@@ -20,7 +20,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..mesh.cells import cell_grid
+from ..mesh.cells import cell_grid, number_of_lines
 from ..mesh.contact import gaps_from_deviation, solve_contact
 from ..mesh.structure import structure_vectors
 from . import external
@@ -106,11 +106,22 @@ def sample_count(system, period: Fraction) -> int:
     return int(round(spm * n_periods))
 
 
-def _mesh_cells(me, pinion_angle):
+#: cells per block of samples in the streamed contact analysis (V alone is 96 bytes a cell): about
+#: 100 MB of structure vectors and 0.4 GB of contact temporaries; every catalog unit but the
+#: all-member pitch-error one fits in one block
+BLOCK_CELLS = 1 << 20
+
+
+def _mesh_geometry(me, pinion_angle):
+    """Cells, structure vectors V (eq. 7) and nominal cell stiffnesses k_si at the pinion angles."""
     cells = cell_grid(me.pair, pinion_angle, cells=me.cells, rotation_sign=me.rotation_sign)
     V = structure_vectors(me.pair, me.frame, cells)
     kpl = me.stiffness.stiffness_per_length(me.pair, cells)
-    k = np.where(cells.active, kpl * cells.length, 0.0)
+    return cells, V, np.where(cells.active, kpl * cells.length, 0.0)
+
+
+def _mesh_cells(me, pinion_angle):
+    cells, V, k = _mesh_geometry(me, pinion_angle)
     e = np.zeros_like(k)
     for dev in me.deviations:
         e = e + dev.normal_deviation(me.pair, cells)
@@ -124,62 +135,134 @@ def _expand(vec12: np.ndarray, dofs: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
-def _stages(system, angles: list[np.ndarray]) -> list[MeshExcitation]:
-    """The quasi-static contact analysis of each mesh at its driver angles ``angles[s]`` (§3.3)."""
+def _blocks(me, th: np.ndarray, block: int | None) -> list[slice]:
+    """Slices of the samples ``th`` holding about :data:`BLOCK_CELLS` cells each (``block`` samples)."""
+    N = th.size
+    if block is None:
+        lines = number_of_lines(me.pair, me.cells)
+        block = max(1, BLOCK_CELLS // (lines * me.cells))
+    return [slice(i, min(i + block, N)) for i in range(0, max(N, 1), block)]
+
+
+def _nominal(me, th: np.ndarray, blocks: list[slice]) -> tuple[float, np.ndarray]:
+    """Nominal mean mesh terms (geometry only): mean Σ k_si and Σ k_si V_i / Σ k_si (12,)."""
+    ksum, kv, w = np.zeros(th.size), np.zeros(12), 0.0
+    for b in blocks:
+        _c, V, k = _mesh_geometry(me, th[b])
+        ksum[b] = k.sum(axis=1)
+        kv += (V * k[..., None]).sum(axis=(0, 1))
+        w += k.sum()
+    return float(ksum.mean()), (kv / w if w > 0 else np.zeros(12))
+
+
+def _stages(system, angles: list[np.ndarray], cells: bool = True, block: int | None = None
+            ) -> list[MeshExcitation]:
+    """The quasi-static contact analysis of each mesh at its driver angles ``angles[s]`` (§3.3).
+
+    The samples are solved in blocks of about :data:`BLOCK_CELLS` cells (``block`` samples if
+    given): each position is an independent contact problem, so the per-sample results do not
+    depend on the blocks. Only per-sample scalars are kept, and the cell arrays
+    (``cell_vectors``, ``cell_stiffness``, ``cell_gap``, ``in_contact``) only with ``cells``.
+    """
     n = system.n
-    data = []
-    for me, angle in zip(system.meshes, angles):
-        th = me.pinion_speed_ratio * angle - me.phase
-        data.append((me, th, *_mesh_cells(me, th)))
+    ths = [me.pinion_speed_ratio * angle - me.phase for me, angle in zip(system.meshes, angles)]
+    blocks = [_blocks(me, th, block) for me, th in zip(system.meshes, ths)]
     # nominal mean mesh terms (geometry only) for the supports of the other stages
     nominal = []
-    for me, _th, _cells, V, k, _gap, _e in data:
-        w = k.sum()
-        v_nom = (V * k[..., None]).sum(axis=(0, 1)) / w if w > 0 else np.zeros(12)
-        nominal.append((k.sum(axis=1).mean(), _expand(v_nom, me.dofs, n)))
+    for me, th, bl in zip(system.meshes, ths, blocks):
+        km_nom, v_nom = _nominal(me, th, bl)
+        nominal.append((km_nom, _expand(v_nom, me.dofs, n)))
     F0 = static_load(system)
     out = []
-    for s, (me, th, _cells, V, k, gap, e_star) in enumerate(data):
+    for s, (me, th, bl) in enumerate(zip(system.meshes, ths, blocks)):
         K = system.structural_stiffness.copy()
         for r, (km, v) in enumerate(nominal):
             if r != s:
                 K = add_rank_one(K, km, v)
         Ksup, Fsup = condensed_support(system, K, me.dofs, F0)
-        sol = solve_contact(Ksup, V, k, gap, Fsup)
-        H = sol.in_contact
-        ncells = H.sum(axis=1)
-        # eq. 8: time average of the mean structure vector over the contacting cells
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mean_v = (V * H[..., None]).sum(axis=1) / np.maximum(ncells, 1)[:, None]
-        v_ms = mean_v[ncells > 0].mean(axis=0) if np.any(ncells > 0) else V[0].mean(axis=0)
-        ks = sol.mesh_stiffness
-        km = float(ks.mean())
-        nominal_k = k.sum(axis=1)
-        defl = np.where(H, sol.deflection, np.inf)
-        out.append(MeshExcitation(
-            name=me.name, mesh_stiffness=ks, deviation_force=sol.deviation_force,
-            contact_cells=ncells.astype(float), te_under_load=sol.te_under_load, te_no_load=e_star,
-            nominal_stiffness=nominal_k, min_deflection=np.where(ncells > 0, defl.min(axis=1), 0.0),
-            max_deflection=np.where(ncells > 0, np.where(H, sol.deflection, -np.inf).max(axis=1), 0.0),
-            average_vector=v_ms, mean_stiffness=km,
-            contact_index=float(km / nominal_k.mean()) if nominal_k.mean() > 0 else 0.0,
-            pinion_angle=th, cell_vectors=V, cell_stiffness=k, cell_gap=gap, in_contact=H,
-        ))
+        out.append(_stage(me, th, bl, Ksup, Fsup, cells))
     return out
 
 
-def compute_excitations(system, samples: int | None = None) -> Excitations:
-    """Run the quasi-static contact analysis of every mesh (once per system and ``samples``)."""
-    return system.memo(("excitations", samples), lambda: _compute_excitations(system, samples))
+_SCALARS = ("ks", "devf", "ncells", "te", "e_star", "nominal_k", "dmin", "dmax")
+
+
+def _stage(me, th: np.ndarray, blocks: list[slice], Ksup, Fsup, cells: bool) -> MeshExcitation:
+    """One stage's contact problems (eq. 5, 18–20), block by block; per-sample outputs and eq. 8, 15."""
+    N = th.size
+    r = {name: np.zeros(N) for name in _SCALARS}
+    mean_v = np.zeros((N, 12))
+    kept: list[tuple] = []
+    v_first = np.zeros(12)
+    for i, b in enumerate(blocks):
+        _c, V, k, gap, e_star = _mesh_cells(me, th[b])
+        sol = solve_contact(Ksup, V, k, gap, Fsup)
+        H = sol.in_contact
+        ncells = H.sum(axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean_v[b] = (V * H[..., None]).sum(axis=1) / np.maximum(ncells, 1)[:, None]
+        if i == 0 and V.shape[0]:
+            v_first = V[0].mean(axis=0)
+        defl = np.where(H, sol.deflection, np.inf)
+        r["ks"][b], r["devf"][b], r["ncells"][b] = sol.mesh_stiffness, sol.deviation_force, ncells
+        r["te"][b], r["e_star"][b], r["nominal_k"][b] = sol.te_under_load, e_star, k.sum(axis=1)
+        r["dmin"][b] = np.where(ncells > 0, defl.min(axis=1), 0.0)
+        r["dmax"][b] = np.where(ncells > 0, np.where(H, sol.deflection, -np.inf).max(axis=1), 0.0)
+        if cells:
+            kept.append((V, k, gap, H))
+    nc = r["ncells"]
+    # eq. 8: time average of the mean structure vector over the contacting cells
+    v_ms = mean_v[nc > 0].mean(axis=0) if np.any(nc > 0) else v_first
+    km = float(r["ks"].mean())
+    nominal_k = r["nominal_k"]
+    arrays = [np.concatenate(a) if len(kept) > 1 else a[0] for a in zip(*kept)] if cells else [None] * 4
+    return MeshExcitation(
+        name=me.name, mesh_stiffness=r["ks"], deviation_force=r["devf"], contact_cells=nc,
+        te_under_load=r["te"], te_no_load=r["e_star"], nominal_stiffness=nominal_k,
+        min_deflection=r["dmin"], max_deflection=r["dmax"], average_vector=v_ms, mean_stiffness=km,
+        contact_index=float(km / nominal_k.mean()) if nominal_k.mean() > 0 else 0.0,
+        pinion_angle=th, cell_vectors=arrays[0], cell_stiffness=arrays[1], cell_gap=arrays[2],
+        in_contact=arrays[3],
+    )
+
+
+def compute_excitations(system, samples: int | None = None, cells: bool = True) -> Excitations:
+    """Run the quasi-static contact analysis of every mesh (once per system and ``samples``).
+
+    ``cells=False`` asks only for the per-sample excitations and the averages of eq. 8 and 15
+    (what the "averaged" linearisation, the mean system and :func:`gearframe.quasi_static` use):
+    the contact analysis is then streamed over the base period without keeping the cell arrays
+    (their fields are None), unless the full analysis is cached or fits in one block anyway.
+    """
+    if cells:
+        return system.memo(("excitations", samples), lambda: _compute_excitations(system, samples))
+    return system.memo(("excitations", samples, "scalars"), lambda: _scalar_excitations(system, samples))
+
+
+def _angles(system, samples: int | None) -> tuple[Fraction, np.ndarray]:
+    T = base_period(system)
+    N = samples or sample_count(system, T)
+    return T, 2 * math.pi * float(T) * np.arange(N) / N
+
+
+def _excitations(system, T: Fraction, angle: np.ndarray, cells: bool) -> Excitations:
+    out = _stages(system, [angle] * len(system.meshes), cells=cells)
+    periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
+    return Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)
 
 
 def _compute_excitations(system, samples: int | None) -> Excitations:
-    T = base_period(system)
-    N = samples or sample_count(system, T)
-    angle = 2 * math.pi * float(T) * np.arange(N) / N
-    out = _stages(system, [angle] * len(system.meshes))
-    periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
-    return Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)
+    return _excitations(system, *_angles(system, samples), cells=True)
+
+
+def _scalar_excitations(system, samples: int | None) -> Excitations:
+    full = system._cache.get(("excitations", samples))
+    if full is not None:
+        return full
+    T, angle = _angles(system, samples)
+    if all(len(_blocks(me, angle, None)) == 1 for me in system.meshes):  # small: keep the cells too
+        return compute_excitations(system, samples)
+    return _excitations(system, T, angle, cells=False)
 
 
 def _repeat_samples(system, me, T: Fraction, N: int) -> int:
@@ -204,7 +287,7 @@ def mean_mesh_terms(system) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _mean_mesh_terms(system) -> tuple[np.ndarray, np.ndarray]:
-    full = system._cache.get(("excitations", None))
+    full = system._cache.get(("excitations", None)) or system._cache.get(("excitations", None, "scalars"))
     if full is None:
         T = base_period(system)
         N = sample_count(system, T)

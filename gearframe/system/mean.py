@@ -69,7 +69,7 @@ def _stiffness(system, V: np.ndarray, km: np.ndarray) -> Any:
 
 
 def _mean_system(system, samples: int | None) -> MeanSystem:
-    exc = compute_excitations(system, samples)
+    exc = compute_excitations(system, samples, cells=False)  # streamed when large: no cell arrays kept
     n = system.n
     S = len(system.meshes)
     V = np.zeros((S, n))
