@@ -23,7 +23,7 @@ import numpy as np
 from ..geometry.involute import PairGeometry
 from .cells import CellGrid
 
-__all__ = ["MeshFrame", "mesh_frame", "structure_vectors", "average_structure_vector"]
+__all__ = ["MeshFrame", "mesh_frame", "structure_vectors", "structure_basis", "average_structure_vector"]
 
 
 @dataclass(frozen=True)
@@ -133,3 +133,25 @@ def average_structure_vector(vectors: np.ndarray, weights: np.ndarray) -> np.nda
     if tot <= 0:
         return vectors.reshape(-1, vectors.shape[-1]).mean(axis=0)
     return np.einsum("pc,pci->i", w, vectors) / tot
+
+
+def structure_basis(pair: PairGeometry, frame: MeshFrame) -> np.ndarray:
+    """Rows B (3, 12) with V_i = B_0 + ξ_i B_1 + z_i B_2: eq. 7 is affine in the cell centre.
+
+    M_i = T1 + ξ_i n_t + z_i ẑ enters V_i only through r_p × n and r_g × n, so the
+    structure vectors of any cell set are u_iᵀ B with u_i = (1, ξ_i, z_i); sums such as
+    Σ_i w_i V_i V_iᵀ = Bᵀ (Σ_i w_i u_i u_iᵀ) B then cost 3 × 3 per position, not 12 × 12.
+    """
+    n = frame.normal(pair)
+    nt = frame.line_of_action(pair)
+    t1 = frame.t1(pair)
+    op = np.array([*frame.pinion_center, 0.0])
+    og = np.array([*frame.gear_center, 0.0])
+    ez = np.array([0.0, 0.0, 1.0])
+    B = np.zeros((3, 12))
+    B[0, 0:3], B[0, 6:9] = n, -n
+    B[0, 3:6], B[0, 9:12] = np.cross(t1 - op, n), -np.cross(t1 - og, n)
+    for row, d in ((1, nt), (2, ez)):
+        B[row, 3:6] = np.cross(d, n)
+        B[row, 9:12] = -np.cross(d, n)
+    return B

@@ -22,7 +22,8 @@ import numpy as np
 
 from ..mesh.cells import cell_grid, number_of_lines
 from ..mesh.contact import gaps_from_deviation, solve_contact
-from ..mesh.structure import structure_vectors
+from ..mesh.contact_affine import solve_contact_affine
+from ..mesh.structure import structure_basis, structure_vectors
 from . import external
 from .sparse import add_rank_one
 from .static import condensed_support, static_load
@@ -120,8 +121,14 @@ def _mesh_geometry(me, pinion_angle):
     return cells, V, np.where(cells.active, kpl * cells.length, 0.0)
 
 
-def _mesh_cells(me, pinion_angle):
-    cells, V, k = _mesh_geometry(me, pinion_angle)
+def _mesh_cells(me, pinion_angle, vectors: bool = True):
+    """Cells, V (eq. 7; None unless ``vectors``), k_si, gaps δe and e* at the pinion angles."""
+    if vectors:
+        cells, V, k = _mesh_geometry(me, pinion_angle)
+    else:
+        cells = cell_grid(me.pair, pinion_angle, cells=me.cells, rotation_sign=me.rotation_sign)
+        V = None
+        k = np.where(cells.active, me.stiffness.stiffness_per_length(me.pair, cells) * cells.length, 0.0)
     e = np.zeros_like(k)
     for dev in me.deviations:
         e = e + dev.normal_deviation(me.pair, cells)
@@ -144,13 +151,19 @@ def _blocks(me, th: np.ndarray, block: int | None) -> list[slice]:
     return [slice(i, min(i + block, N)) for i in range(0, max(N, 1), block)]
 
 
-def _nominal(me, th: np.ndarray, blocks: list[slice]) -> tuple[float, np.ndarray]:
-    """Nominal mean mesh terms (geometry only): mean Σ k_si and Σ k_si V_i / Σ k_si (12,)."""
+def _nominal(me, th: np.ndarray, blocks: list[slice], vectors: bool = True) -> tuple[float, np.ndarray]:
+    """Nominal mean mesh terms (geometry only): mean Σ k_si and Σ k_si V_i / Σ k_si (12,);
+    without ``vectors`` through the affine basis of eq. 7 (:func:`~..mesh.structure.structure_basis`)."""
     ksum, kv, w = np.zeros(th.size), np.zeros(12), 0.0
+    B = None if vectors else structure_basis(me.pair, me.frame)
     for b in blocks:
-        _c, V, k = _mesh_geometry(me, th[b])
+        if vectors:
+            _c, V, k = _mesh_geometry(me, th[b])
+            kv += (V * k[..., None]).sum(axis=(0, 1))
+        else:
+            c, _v, k, _g, _e = _mesh_cells(me, th[b], vectors=False)
+            kv += np.array([k.sum(), (k * c.xi).sum(), (k * c.z).sum()]) @ B
         ksum[b] = k.sum(axis=1)
-        kv += (V * k[..., None]).sum(axis=(0, 1))
         w += k.sum()
     return float(ksum.mean()), (kv / w if w > 0 else np.zeros(12))
 
@@ -170,7 +183,7 @@ def _stages(system, angles: list[np.ndarray], cells: bool = True, block: int | N
     # nominal mean mesh terms (geometry only) for the supports of the other stages
     nominal = []
     for me, th, bl in zip(system.meshes, ths, blocks):
-        km_nom, v_nom = _nominal(me, th, bl)
+        km_nom, v_nom = _nominal(me, th, bl, vectors=cells)
         nominal.append((km_nom, _expand(v_nom, me.dofs, n)))
     F0 = static_load(system)
     out = []
@@ -194,15 +207,21 @@ def _stage(me, th: np.ndarray, blocks: list[slice], Ksup, Fsup, cells: bool) -> 
     mean_v = np.zeros((N, 12))
     kept: list[tuple] = []
     v_first = np.zeros(12)
+    basis = None if cells else structure_basis(me.pair, me.frame)
     for i, b in enumerate(blocks):
-        _c, V, k, gap, e_star = _mesh_cells(me, th[b])
-        sol = solve_contact(Ksup, V, k, gap, Fsup)
+        c, V, k, gap, e_star = _mesh_cells(me, th[b], vectors=cells)
+        if cells:
+            sol = solve_contact(Ksup, V, k, gap, Fsup)
+            ncells = sol.in_contact.sum(axis=1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                mean_v[b] = (V * sol.in_contact[..., None]).sum(axis=1) / np.maximum(ncells, 1)[:, None]
+        else:  # V_i = Bᵀ (1, ξ_i, z_i): no (P, C, 12) array (:mod:`~..mesh.contact_affine`)
+            sol = solve_contact_affine(Ksup, basis, c.xi, c.z, k, gap, Fsup)
+            ncells = sol.in_contact.sum(axis=1)
+            mean_v[b] = sol.mean_vector
         H = sol.in_contact
-        ncells = H.sum(axis=1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mean_v[b] = (V * H[..., None]).sum(axis=1) / np.maximum(ncells, 1)[:, None]
-        if i == 0 and V.shape[0]:
-            v_first = V[0].mean(axis=0)
+        if i == 0 and k.shape[0]:
+            v_first = (V[0] if cells else np.stack([np.ones_like(c.xi[0]), c.xi[0], c.z[0]], 1) @ basis).mean(axis=0)
         defl = np.where(H, sol.deflection, np.inf)
         r["ks"][b], r["devf"][b], r["ncells"][b] = sol.mesh_stiffness, sol.deviation_force, ncells
         r["te"][b], r["e_star"][b], r["nominal_k"][b] = sol.te_under_load, e_star, k.sum(axis=1)
