@@ -55,8 +55,8 @@ def run(model, speed=None, solver: str | None = None, *, progress: bool = False,
     ro = split_options(model, solver, opts)
     slv = ro.solver_instance()
     b = ro.reduced_system(model)
-    problems = [b.at_speed(float(s)) for s in speeds]
-    sols = _solve_all(slv, problems, ro.solver_options, progress)
+    sols = [s for chunk in speed_chunks(b, speeds) for s in _solve_all(
+        slv, [b.at_speed(float(v)) for v in chunk], ro.solver_options, progress)]
     ds = results_dataset(b, speeds, sols, ro.solver, ro.solver_options)
     _warn_flags(ds, slv)
     return ds
@@ -90,6 +90,21 @@ def _warn_flags(ds: xr.Dataset, slv) -> None:
         warnings.warn(f"tooth separation predicted at {speeds(ds.total_contact_loss.values.any(axis=1))} rad/s: "
                       f"the linearised excitations (eq. 18-20) do not hold there{check}",
                       SolverWarning, stacklevel=3)
+
+
+#: bytes of one (speeds × modes × harmonics) complex spectrum a batch may hold (the ISM keeps a few)
+BATCH_BYTES = 2.56e8
+
+
+def speed_chunks(b, speeds: np.ndarray) -> list[np.ndarray]:
+    """The speeds in batches whose modal spectra (speeds × m × (N/2 + 1) complex) fit in
+    :data:`BATCH_BYTES`: one batch for every catalog unit; type A with pitch errors on every
+    member (N = 278 208) goes 4 speeds at a time, so that the problems, receptances and
+    spectra of all speeds are never held at once (issue 17, item 5)."""
+    N = b.mean.excitations.angle.size
+    per = 16.0 * b.basis.shape[1] * (N // 2 + 1)
+    size = max(1, int(BATCH_BYTES // per))
+    return [speeds[i:i + size] for i in range(0, len(speeds), size)] if len(speeds) else [speeds]
 
 
 def _solve_all(slv, problems, options, progress):
@@ -132,10 +147,9 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     ms = b.mean
     exc = ms.excitations
     N = exc.angle.size
-    delta = np.stack([s.response for s in sols])  # (P, m, N)
     # per speed: the same reduced system, unless speed-dependent bearings change its modes (issue #18)
     per = [b.for_speed(float(v)) for v in speeds]
-    dte = np.stack([r.dte_offset[:, None] + r.dte_vectors @ d for r, d in zip(per, delta)])
+    dte = np.stack([r.dte_offset[:, None] + r.dte_vectors @ s.response for r, s in zip(per, sols)])  # (P, S, N)
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
     orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions

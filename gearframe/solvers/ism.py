@@ -82,8 +82,10 @@ def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndar
     return x + beta * f - (dX + beta * dF) @ gamma
 
 
-def _threads(requested: int, n_problems: int) -> int:
-    """Worker threads for a batch: ``requested``, or (0) 2 for ≥ 32 speeds on a machine with ≥ 2 cores.
+def _threads(requested: int, n_problems: int, samples: int = 0) -> int:
+    """Worker threads for a batch: ``requested``, or (0) 2 on a machine with ≥ 2 cores for
+    ≥ 32 speeds, or for ≥ 2 speeds of ≥ 65 536 samples (long base periods: each speed is
+    seconds of work, issue 17 item 5).
 
     numpy releases the GIL in the FFTs, gemms and element-wise kernels that make up
     an iteration and the Floquet recurrence, so two threads use both cores.
@@ -92,7 +94,8 @@ def _threads(requested: int, n_problems: int) -> int:
 
     if requested > 0:
         return max(1, min(requested, n_problems))
-    return 2 if n_problems >= 32 and (os.cpu_count() or 1) >= 2 else 1
+    big = n_problems >= 32 or (n_problems >= 2 and samples >= 65536)
+    return 2 if big and (os.cpu_count() or 1) >= 2 else 1
 
 
 class _ReducedMap:
@@ -180,7 +183,7 @@ class IterativeSpectralMethod(PeriodicSolver):
             if not problems[0].same_structure(p, damping=False):
                 raise InputError("solve_batch needs problems that differ only in period and force", f"problems[{i}]")
         opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
-        workers = _threads(opts["threads"], len(problems))
+        workers = _threads(opts["threads"], len(problems), problems[0].n_samples)
         varying = any(not np.array_equal(problems[0].damping, p.damping) for p in problems[1:])
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
