@@ -14,6 +14,7 @@ once per model and reused at every speed.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -265,9 +266,27 @@ def _angles(system, samples: int | None) -> tuple[Fraction, np.ndarray]:
 
 
 def _excitations(system, T: Fraction, angle: np.ndarray, cells: bool) -> Excitations:
-    out = _stages(system, [angle] * len(system.meshes), cells=cells)
+    if cells:
+        out = _stages(system, [angle] * len(system.meshes), cells=True)
+    else:  # each mesh on one repetition of its own period (type A, all members: stage 1 23 times)
+        reps = [_repeat_samples(system, me, T, angle.size) for me in system.meshes]
+        out = _stages(system, [angle[:r] for r in reps], cells=False)
+        out = [_tile(me, ex, angle) for me, ex in zip(system.meshes, out)]
     periods = [Fraction(1) / Fraction(me.order).limit_denominator(10**9) for me in system.meshes]
     return Excitations(base_period=T, angle=angle, meshes=out, mesh_periods=periods)
+
+
+_PER_SAMPLE = ("mesh_stiffness", "deviation_force", "contact_cells", "te_under_load", "te_no_load",
+               "nominal_stiffness", "min_deflection", "max_deflection")
+
+
+def _tile(me, ex: MeshExcitation, angle: np.ndarray) -> MeshExcitation:
+    """``ex`` solved on one repetition of its mesh's own period, repeated over the base period."""
+    reps = angle.size // ex.mesh_stiffness.size
+    if reps == 1:
+        return ex
+    changes = {name: np.tile(getattr(ex, name), reps) for name in _PER_SAMPLE}
+    return dataclasses.replace(ex, **changes, pinion_angle=me.pinion_speed_ratio * angle - me.phase)
 
 
 def _compute_excitations(system, samples: int | None) -> Excitations:

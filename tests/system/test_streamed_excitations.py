@@ -93,3 +93,33 @@ def test_streaming_bounds_the_memory(system, monkeypatch):
     full = peak(cells=True, block=angle.size)
     streamed = peak(cells=False, block=64)
     assert streamed < 0.1 * full, (streamed, full)
+
+
+@pytest.mark.slow
+def test_one_repetition_per_mesh_equals_the_whole_base_period():
+    """A mesh whose excitation repeats within the base period (type A, pitch errors on all four
+    gears: stage 1 repeats every 7 of the 161 revolutions) is solved on one repetition and tiled."""
+    raw = copy.deepcopy(gf.load("type_a_pitch_all").raw)
+    raw["solver"]["samples_per_mesh_period"] = 4  # N = 4 × 27 × 161 = 17 388
+    system = assemble(gf.load(raw))
+    T, angle = _angles(system, None)
+    reps = [excitation._repeat_samples(system, me, T, angle.size) for me in system.meshes]
+    assert T == 161 and angle.size == 17388 and reps == [17388 // 23, 17388]
+    tiled = excitation._excitations(system, T, angle, cells=False).meshes
+    whole = _stages(system, [angle, angle], cells=False)  # the same (affine) solver on every sample
+    full = excitation._excitations(system, T, angle, cells=True).meshes  # structure vectors, one block
+    for s, (blk, one, ref) in enumerate(zip(tiled, whole, full)):
+        for name in PER_SAMPLE:
+            scale = np.abs(getattr(one, name)).max()
+            np.testing.assert_allclose(getattr(blk, name), getattr(one, name), rtol=1e-12, atol=1e-12 * scale,
+                                       err_msg=f"{s} {name}")
+            # the affine and the 12-component solvers: two equivalent formulas whose round-off differs
+            # by up to 4e-11 here (V_i = M_i × n from coordinates of 0.3 m: the 12-component path's
+            # samples scatter by 1e-15 m where the affine one's are equal)
+            np.testing.assert_allclose(getattr(blk, name), getattr(ref, name), rtol=1e-10, atol=1e-10 * scale,
+                                       err_msg=f"{s} {name} (vectors)")
+        for ex in (one, ref):
+            np.testing.assert_allclose(blk.mean_stiffness, ex.mean_stiffness, rtol=1e-12)
+            np.testing.assert_allclose(blk.average_vector, ex.average_vector, rtol=1e-11,
+                                       atol=1e-12 * np.abs(ex.average_vector).max())
+        assert blk.cell_vectors is None
