@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -206,10 +207,10 @@ def _stage(me, th: np.ndarray, blocks: list[slice], Ksup, Fsup, cells: bool) -> 
     N = th.size
     r = {name: np.zeros(N) for name in _SCALARS}
     mean_v = np.zeros((N, 12))
-    kept: list[tuple] = []
     v_first = np.zeros(12)
     basis = None if cells else structure_basis(me.pair, me.frame)
-    for i, b in enumerate(blocks):
+
+    def solve(b: slice) -> tuple:
         c, V, k, gap, e_star = _mesh_cells(me, th[b], vectors=cells)
         if cells:
             sol = solve_contact(Ksup, V, k, gap, Fsup)
@@ -221,15 +222,22 @@ def _stage(me, th: np.ndarray, blocks: list[slice], Ksup, Fsup, cells: bool) -> 
             ncells = sol.in_contact.sum(axis=1)
             mean_v[b] = sol.mean_vector
         H = sol.in_contact
-        if i == 0 and k.shape[0]:
-            v_first = (V[0] if cells else np.stack([np.ones_like(c.xi[0]), c.xi[0], c.z[0]], 1) @ basis).mean(axis=0)
+        if b.start == 0 and k.shape[0]:
+            v_first[:] = (V[0] if cells else np.stack([np.ones_like(c.xi[0]), c.xi[0], c.z[0]], 1) @ basis).mean(axis=0)
         defl = np.where(H, sol.deflection, np.inf)
         r["ks"][b], r["devf"][b], r["ncells"][b] = sol.mesh_stiffness, sol.deviation_force, ncells
         r["te"][b], r["e_star"][b], r["nominal_k"][b] = sol.te_under_load, e_star, k.sum(axis=1)
         r["dmin"][b] = np.where(ncells > 0, defl.min(axis=1), 0.0)
         r["dmax"][b] = np.where(ncells > 0, np.where(H, sol.deflection, -np.inf).max(axis=1), 0.0)
-        if cells:
-            kept.append((V, k, gap, H))
+        return (V, k, gap, H) if cells else ()
+
+    if cells or len(blocks) < 2 or (os.cpu_count() or 1) < 2:
+        kept = [solve(b) for b in blocks]
+    else:  # independent blocks: numpy releases the GIL in the solver's kernels, so two threads use both cores
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(2) as ex:
+            list(ex.map(solve, blocks))
     nc = r["ncells"]
     # eq. 8: time average of the mean structure vector over the contacting cells
     v_ms = mean_v[nc > 0].mean(axis=0) if np.any(nc > 0) else v_first
