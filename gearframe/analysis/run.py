@@ -92,15 +92,16 @@ def _warn_flags(ds: xr.Dataset, slv) -> None:
                       SolverWarning, stacklevel=3)
 
 
-#: bytes of one (speeds × modes × harmonics) complex spectrum a batch may hold (the ISM keeps a few)
-BATCH_BYTES = 2.56e8
+#: bytes of the (speeds × modes × harmonics) complex spectra of a batch: the problems' forces and the
+#: solvers' spectra grow with it (the ISM also chunks its own iteration, :func:`~..solvers.ism._in_memory_chunks`)
+BATCH_BYTES = 1.0e9
 
 
 def speed_chunks(b, speeds: np.ndarray) -> list[np.ndarray]:
     """The speeds in batches whose modal spectra (speeds × m × (N/2 + 1) complex) fit in
-    :data:`BATCH_BYTES`: one batch for every catalog unit; type A with pitch errors on every
-    member (N = 278 208) goes 4 speeds at a time, so that the problems, receptances and
-    spectra of all speeds are never held at once (issue 17, item 5)."""
+    :data:`BATCH_BYTES`: one batch for every catalog unit and for 17 speeds of type A with pitch
+    errors on every member (N = 278 208); more speeds go in batches, so that the problems,
+    receptances and spectra of all speeds are never held at once (issue 17, item 5)."""
     N = b.mean.excitations.angle.size
     per = 16.0 * b.basis.shape[1] * (N // 2 + 1)
     size = max(1, int(BATCH_BYTES // per))

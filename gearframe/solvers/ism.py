@@ -152,6 +152,28 @@ class _ReducedMap:
         return self.Tf * (self.F - self.QL @ self.Z(u))
 
 
+#: bytes of one (speeds × modes × harmonics) complex spectrum an iteration may hold (it keeps a few)
+_CHUNK_BYTES = 1.28e8
+
+
+def _in_memory_chunks(solver: IterativeSpectralMethod, batch: list[ParametricProblem], opts: dict) -> list[Solution]:
+    """The iteration over chunks of speeds whose spectra fit in :data:`_CHUNK_BYTES` (one chunk for
+    every catalog unit; 2 speeds a thread for type A with pitch errors on every member, N = 278 208), and the
+    Floquet recurrence once for the whole batch: its cost per step hardly grows with the speeds."""
+    n, N = batch[0].n_dof, batch[0].n_samples
+    size = max(1, int(_CHUNK_BYTES // (16 * n * (N // 2 + 1))))
+    if size >= len(batch):
+        return solver._run(batch, **opts)
+    quiet = {**opts, "stability": False}
+    sols = [s for i in range(0, len(batch), size) for s in solver._run(batch[i:i + size], **quiet)]
+    if opts["stability"]:
+        for s, f in zip(sols, floquet_batch(batch, opts["floquet_substeps"])):
+            s.stable = f.stable
+            s.info.update(floquet_multipliers=f.multipliers, spectral_radius=f.spectral_radius,
+                          instability=bool(not s.converged and not f.stable))
+    return sols
+
+
 class IterativeSpectralMethod(PeriodicSolver):
     """Iterative spectral method (paper §4.3): relaxed fixed point on the filtered discrete spectrum."""
 
@@ -188,7 +210,7 @@ class IterativeSpectralMethod(PeriodicSolver):
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
             if not varying:
-                return self._run(batch, **opts)
+                return _in_memory_chunks(self, batch, opts)
             # speed-dependent (gyroscopic) damping: matrix receptances per speed, in chunks of <= 256 MB
             n, N = batch[0].n_dof, batch[0].n_samples
             chunk = max(1, int(2.56e8 // (16 * n * n * (N // 2 + 1))))

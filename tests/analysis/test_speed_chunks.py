@@ -50,3 +50,26 @@ def test_threads_for_long_base_periods():
         assert _threads(0, 16, 4032) == 1
         assert _threads(0, 1, 278208) == 1
     assert _threads(3, 16, 278208) == 3
+
+
+@pytest.mark.slow
+def test_ism_memory_chunks_equal_one_chunk(monkeypatch):
+    """The ISM's own chunks (iteration per chunk, Floquet once for the batch) give the one-chunk numbers."""
+    from gearframe.solvers import ism
+
+    model = gf.load("single_stage_spur_pitch_errors")
+    speeds = np.array([300.0, 700.0, 1100.0, 1500.0, 1900.0])
+    ref = gf.run(model, speeds, threads=1)
+    b = reduced_system(model)
+    per = 16 * b.basis.shape[1] * (b.mean.excitations.angle.size // 2 + 1)
+    monkeypatch.setattr(ism, "_CHUNK_BYTES", 2.5 * per)  # chunks of 2, 2, 1 speeds
+    ds = gf.run(model, speeds, threads=1)
+    for name in ("dte", "sf_te", "iterations", "stable"):
+        np.testing.assert_allclose(ds[name].values, ref[name].values, rtol=1e-12, atol=0, err_msg=name)
+    sols = ism.IterativeSpectralMethod().solve_batch([b.at_speed(v) for v in speeds], threads=1)
+    monkeypatch.setattr(ism, "_CHUNK_BYTES", 1e12)
+    one = ism.IterativeSpectralMethod().solve_batch([b.at_speed(v) for v in speeds], threads=1)
+    for s, o in zip(sols, one):
+        assert s.stable == o.stable and s.info["instability"] == o.info["instability"]
+        assert s.info["spectral_radius"] == pytest.approx(o.info["spectral_radius"], rel=1e-10)
+        assert 0.5 < o.info["spectral_radius"] < 1.0
