@@ -67,7 +67,7 @@ def main() -> None:
         return
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     print(f"{a.model}, {a.speeds} speeds; load average {os.getloadavg()[0]:.1f} at start")
-    print("| gyroscopic | stability | samples | load+quasi-static [s wall / CPU] | reduce | whole run "
+    print("| gyroscopic | stability | samples | load+quasi-static [s wall / CPU] | reduce | total to the end of gf.run "
           "[s wall / CPU] | peak RSS [MB] | converged |")
     print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for cfg in a.configs:
