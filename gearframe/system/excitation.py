@@ -338,7 +338,9 @@ def _mean_mesh_terms(system) -> tuple[np.ndarray, np.ndarray]:
         T = base_period(system)
         N = sample_count(system, T)
         angle = 2 * math.pi * float(T) * np.arange(N) / N
-        meshes = _stages(system, [angle[: _repeat_samples(system, me, T, N)] for me in system.meshes])
+        angles = [angle[: _repeat_samples(system, me, T, N)] for me in system.meshes]
+        small = all(len(_blocks(me, a, None)) == 1 for me, a in zip(system.meshes, angles))
+        meshes = _stages(system, angles, cells=small)  # streamed, without cell arrays, when large
     else:
         meshes = full.meshes
     V = np.zeros((len(system.meshes), system.n))
