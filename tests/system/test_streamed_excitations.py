@@ -65,17 +65,20 @@ def test_blocked_equals_one_block(system, block):
 @pytest.mark.slow
 def test_streamed_run_equals_the_full_one(monkeypatch):
     """End to end: the ISM on the streamed (cell-free) excitations gives the same response."""
-    ref = gf.run(_both_members(), speed=300.0, stability=False)
+    # modes="lowest": the strain-energy ranking of the zero-energy modes (shares ~1e-27) is decided by
+    # round-off, and the two analyses differ by 1e-16 in V_ms (affine vs 12-component vectors)
+    ref = gf.run(_both_members(), speed=300.0, stability=False, selection="lowest")
     monkeypatch.setattr(excitation, "BLOCK_CELLS", 4096)  # 64 samples a block: 47 blocks
     model = _both_members()
-    ds = gf.run(model, speed=300.0, stability=False)
+    ds = gf.run(model, speed=300.0, stability=False, selection="lowest")
     system = assemble(model)
     assert ("excitations", None) not in system._cache  # the cell arrays were never built
     exc = compute_excitations(system, cells=False)
     assert exc.meshes[0].cell_vectors is None
     for name in ("dte", "te_total", "mesh_force", "te_under_load"):
         a, b = ds[name].values, ref[name].values
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max(), err_msg=name)
+        # the streamed (affine) excitations differ from the 12-component ones by ~1e-11 (see below)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-11 * np.abs(b).max(), err_msg=name)
     assert ds.sf_te.values == pytest.approx(ref.sf_te.values, rel=1e-10)
 
 
