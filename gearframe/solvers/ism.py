@@ -89,8 +89,10 @@ def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndar
     return x + beta * f - (dX + beta * dF) @ gamma
 
 
-def _threads(requested: int, n_problems: int) -> int:
-    """Worker threads for a batch: ``requested``, or (0) 2 for ≥ 32 speeds on a machine with ≥ 2 cores.
+def _threads(requested: int, n_problems: int, samples: int = 0) -> int:
+    """Worker threads for a batch: ``requested``, or (0) 2 on a machine with ≥ 2 cores for
+    ≥ 32 speeds, or for ≥ 2 speeds of ≥ 65 536 samples (long base periods: each speed is
+    seconds of work, issue 17 item 5).
 
     numpy releases the GIL in the FFTs, gemms and element-wise kernels that make up
     an iteration and the Floquet recurrence, so two threads use both cores.
@@ -99,7 +101,8 @@ def _threads(requested: int, n_problems: int) -> int:
 
     if requested > 0:
         return max(1, min(requested, n_problems))
-    return 2 if n_problems >= 32 and (os.cpu_count() or 1) >= 2 else 1
+    big = n_problems >= 32 or (n_problems >= 2 and samples >= 65536)
+    return 2 if big and (os.cpu_count() or 1) >= 2 else 1
 
 
 class _ReducedMap:
@@ -161,6 +164,28 @@ class _ReducedMap:
         return self.Tf * (self.F - self.QL @ self.Z(u))
 
 
+#: bytes of one (speeds × modes × harmonics) complex spectrum an iteration may hold (it keeps a few)
+_CHUNK_BYTES = 1.28e8
+
+
+def _in_memory_chunks(solver: IterativeSpectralMethod, batch: list[ParametricProblem], opts: dict) -> list[Solution]:
+    """The iteration over chunks of speeds whose spectra fit in :data:`_CHUNK_BYTES` (one chunk for
+    every catalog unit; 2 speeds a thread for type A with pitch errors on every member, N = 278 208), and the
+    Floquet recurrence once for the whole batch: its cost per step hardly grows with the speeds."""
+    n, N = batch[0].n_dof, batch[0].n_samples
+    size = max(1, int(_CHUNK_BYTES // (16 * n * (N // 2 + 1))))
+    if size >= len(batch):
+        return solver._run(batch, **opts)
+    quiet = {**opts, "stability": False}
+    sols = [s for i in range(0, len(batch), size) for s in solver._run(batch[i:i + size], **quiet)]
+    if opts["stability"]:
+        for s, f in zip(sols, floquet_batch(batch, opts["floquet_substeps"])):
+            s.stable = f.stable
+            s.info.update(floquet_multipliers=f.multipliers, spectral_radius=f.spectral_radius,
+                          instability=bool(not s.converged and not f.stable))
+    return sols
+
+
 class IterativeSpectralMethod(PeriodicSolver):
     """Iterative spectral method (paper §4.3): relaxed fixed point on the filtered discrete spectrum."""
 
@@ -192,10 +217,12 @@ class IterativeSpectralMethod(PeriodicSolver):
             if not problems[0].same_structure(p, damping=False):
                 raise InputError("solve_batch needs problems that differ only in period and force", f"problems[{i}]")
         opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
-        workers = _threads(opts["threads"], len(problems))
+        workers = _threads(opts["threads"], len(problems), problems[0].n_samples)
 
         def run(batch: list[ParametricProblem]) -> list[Solution]:
-            return self._run(batch, **opts)
+            # chunks of speeds whose spectra fit in memory; the n × n fallback of coupled
+            # receptances chunks itself further (_COUPLED_BYTES, in _iterate)
+            return _in_memory_chunks(self, batch, opts)
 
         if workers == 1:
             return run(problems)
