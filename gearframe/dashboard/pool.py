@@ -115,6 +115,14 @@ class SweepJob:
         self._future.add_done_callback(lambda f: self._chunk_done(k, f))
 
     def _chunk_done(self, k: int, fut: Future) -> None:
+        """A chunk came back (pool's callback thread, which swallows exceptions: report them)."""
+        try:
+            self._next(k, fut)
+        except Exception as exc:  # joining the chunks, posting: never leave the page at "k/n speeds"
+            if not self.finished.is_set():
+                self._end(self.callbacks[2], exc)
+
+    def _next(self, k: int, fut: Future) -> None:
         on_progress, on_done, on_fail, on_cancel = self.callbacks
         if fut.cancelled():
             return  # cancel() already reported

@@ -19,7 +19,7 @@ from ..model.options import LINEARISATIONS
 from .pool import SweepJob
 from .runner import run_in_chunks
 
-__all__ = ["RunState", "flagged_speeds", "MAX_SPEEDS", "MAX_SPEED"]
+__all__ = ["RunState", "flagged_speeds", "page_poster", "MAX_SPEEDS", "MAX_SPEED"]
 
 MAX_SPEEDS = 500  #: most speeds of one sweep
 MAX_SPEED = 50_000.0  #: highest driver speed accepted [rad/s]
@@ -54,6 +54,43 @@ def _list(speeds: np.ndarray, most: int = 12) -> str:
 
 def _doc_alive(doc: Any) -> bool:
     return doc is not None and getattr(doc, "session_context", None) is not None
+
+
+def _server_loop(doc: Any) -> Any:
+    """The Tornado loop that serves ``doc``'s session (the application's loop; else the current one)."""
+    try:
+        loop = doc.session_context.server_context.application_context.io_loop
+    except AttributeError:
+        loop = None
+    if loop is None:
+        from tornado.ioloop import IOLoop
+
+        loop = IOLoop.current()
+    return loop
+
+
+def page_poster(doc: Any) -> Callable[[Callable[[], None]], None]:
+    """``post(fn)``: run ``fn`` in ``doc``'s next tick, callable from any thread (the pool's callbacks).
+
+    Bokeh's ``Document.add_next_tick_callback`` is not safe from another thread: while the
+    server's loop holds the document (Panel does during every event and plot update), the
+    callback's ``SessionCallbackAdded`` event goes to the held-event list, and a foreign thread
+    can append it to the list the loop's ``unhold`` has just copied and replaced: the event is
+    lost and the callback never runs (the sweep stayed at "37/40 speeds"). So the pool thread only
+    calls ``IOLoop.add_callback`` (Tornado's one thread-safe method) and the loop adds the next-tick
+    callback itself. Outside a served page ``fn`` runs at once.
+    """
+    if not _doc_alive(doc):
+        return lambda fn: fn()
+    loop = _server_loop(doc)
+
+    def on_loop(fn: Callable[[], None]) -> None:
+        if _doc_alive(doc):
+            doc.add_next_tick_callback(fn)
+        else:  # the session closed meanwhile: keep the state consistent, nothing to show
+            fn()
+
+    return lambda fn: loop.add_callback(on_loop, fn)
 
 
 class RunState(param.Parameterized):
@@ -155,8 +192,7 @@ class RunState(param.Parameterized):
                 return None
             self._finish(label, opts, ds)
             return self.result
-        doc = self._curdoc()
-        post = partial(self._post, doc)
+        post = page_poster(self._curdoc())
         self._job = SweepJob(
             model, speeds, opts, self.chunk,
             on_progress=lambda pct, m: post(partial(self.param.update, progress=pct, status=m)),
@@ -180,16 +216,16 @@ class RunState(param.Parameterized):
             return self.campbell_ds
         from .pool import campbell_job, shared_pool
 
-        doc = self._curdoc()
+        post = page_poster(self._curdoc())
         self.campbell_status = f"computing the modes at {speeds.size} speeds…"
         fut = shared_pool().submit(campbell_job, model, speeds, modes)
 
         def done(f: Any) -> None:
             exc = f.exception()
             if exc is not None:
-                self._post(doc, partial(self.param.update, campbell_status=f"Campbell failed: {exc}"))
+                post(partial(self.param.update, campbell_status=f"Campbell failed: {exc}"))
             else:
-                self._post(doc, partial(self.param.update, campbell_ds=f.result(), campbell_status=""))
+                post(partial(self.param.update, campbell_ds=f.result(), campbell_status=""))
 
         fut.add_done_callback(done)
         return None
@@ -215,12 +251,6 @@ class RunState(param.Parameterized):
             return pn.state.curdoc
         except Exception:
             return None
-
-    def _post(self, doc: Any, fn: Callable[[], None]) -> None:
-        if _doc_alive(doc):
-            doc.add_next_tick_callback(fn)
-        else:
-            fn()
 
     def _fail(self, exc: BaseException) -> None:
         msg = str(exc) if isinstance(exc, InputError) else f"run failed: {type(exc).__name__}: {exc}"
