@@ -24,6 +24,7 @@ import param
 
 from . import export, plots
 from .layout import SYSTEM_FONT, Fast, LocalFast, Views, btn, named, page
+from .live import SpeedViews
 from .state import DEVIATION_TEMPLATES, _split_quantity, deviation_templates
 
 hv.Store.set_current_backend("bokeh")
@@ -139,13 +140,12 @@ class Explorer(Views, pn.viewable.Viewer):
         self.sf_pane = _hv_pane("gf-sfte", 320)
         self.sf_total_pane = _hv_pane("gf-sfte-total", 320)
         self.df_pane = _hv_pane("gf-df", 320)
-        self.spectrum_pane = _hv_pane("gf-spectrum", 300)
-        self.dte_pane = _hv_pane("gf-dte", 300)
+        self.live = SpeedViews()  # spectrum, DTE and the selected-speed lines, changed in place on a tap
+        self.spectrum_pane, self.dte_pane = self.live.spectrum_pane, self.live.dte_pane
         self.waterfall_pane = _hv_pane("gf-waterfall", 340)
         self.compare_pane = _hv_pane("gf-compare", 320)
         self.difference_pane = _hv_pane("gf-difference", 260)
         self._taps: list = []
-        self._marker = hv.streams.Stream.define("SelectedSpeed", speed=None)()
         self._sync_error()
         self._sync_progress()
         self._refresh_model_widgets()
@@ -243,6 +243,7 @@ class Explorer(Views, pn.viewable.Viewer):
         for d in self.downloads:
             d.disabled = not has
         self._taps = []
+        self.live.reset_marker(self.selected_speed, self.speed_unit)
         if not has:
             empty = hv.Curve([], "sf_speed", "sf_te").opts(responsive=True, min_height=300,
                                                           title="Run a sweep to see SF(TE) against speed",
@@ -264,21 +265,15 @@ class Explorer(Views, pn.viewable.Viewer):
         self.difference_pane.object = self.difference_plot() if others else None
         self._refresh_selected()
 
-    def _tappable(self, obj: hv.Overlay) -> hv.DynamicMap:
-        """The plot with the selected speed as a red dotted line (a DynamicMap on a stream: a tap
-        moves the line and sends nothing else) and a Tap stream that selects the nearest speed."""
+    def _tappable(self, obj: hv.Overlay) -> hv.Overlay:
+        """The plot with the selected speed as a red dotted line (a Bokeh Span the tap moves: nothing
+        else is sent) and a Tap stream that selects the nearest speed."""
         f = plots.speed_factor(self.speed_unit)
-
-        def marker(speed: float | None = None) -> hv.VLine:
-            x = float(self.result.speed.values[0] if speed is None else speed) * f
-            return hv.VLine(x).opts(color="red", line_dash="dotted", line_width=2,
-                                    alpha=0.0 if speed is None else 1.0)
-
+        obj = obj.opts(hooks=[self.live.marker_hook()])
         tap = hv.streams.Tap(source=obj, x=None, y=None)
-        dmap = (obj * hv.DynamicMap(marker, streams=[self._marker])).opts(**obj.opts.get("plot").kwargs)
         tap.add_subscriber(lambda x=None, y=None: self.select_speed(None if x is None else x / f))
         self._taps.append(tap)
-        return dmap
+        return obj
 
     @param.depends("selected_speed", "freq_unit", watch=True)
     def _refresh_selected(self) -> None:
@@ -287,12 +282,9 @@ class Explorer(Views, pn.viewable.Viewer):
                                      f"Selected speed: **{s * plots.speed_factor(self.speed_unit):.1f} "
                                      f"{self.speed_unit}** (click a curve to change)")
         if self.result is None:
-            self.spectrum_pane.object = None
-            self.dte_pane.object = None
+            self.live.clear()
             return
-        self._marker.event(speed=s)
-        self.spectrum_pane.object = self.spectrum_plot()
-        self.dte_pane.object = self.dte_plot()
+        self.live.show(self.result, s, self.shaft_orders(), speed_unit=self.speed_unit, freq_unit=self.freq_unit)
 
     @param.depends("waterfall_mesh", watch=True)
     def _refresh_waterfall(self) -> None:

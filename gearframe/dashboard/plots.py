@@ -31,7 +31,8 @@ from .runs import flagged_speeds
 __all__ = [
     "PALETTE", "model_tables", "layout_sketch", "quasi_static", "modal_table", "mode_shape", "sf_te",
     "dynamic_factor", "dte_trace", "spectrum", "waterfall", "order_labels", "nearest_speed", "pitch_radius",
-    "mesh_report_table", "campbell", "difference", "speed_factor", "RPM", "MARKERS",
+    "mesh_report_table", "campbell", "difference", "speed_factor", "RPM", "MARKERS", "spectrum_lines",
+    "spectrum_xlabel", "speed_text",
 ]
 
 _KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False)
@@ -124,8 +125,12 @@ def nearest_speed(ds: xr.Dataset, x: float) -> float:
     return float(pp.select_speed(ds, x).speed)
 
 
-def _speed_text(s: float, speed_unit: str) -> str:
+def speed_text(s: float, speed_unit: str) -> str:
+    """A speed [rad/s] as the page writes it: ``'464.3 rad/s'`` or ``'4434.0 rpm'``."""
     return f"{s * speed_factor(speed_unit):.1f} {speed_unit}"
+
+
+_speed_text = speed_text
 
 
 def dte_trace(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> hv.Overlay:
@@ -187,11 +192,11 @@ def order_labels(orders: Sequence[float], mesh_orders: Mapping[str, float],
     return out
 
 
-def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None,
-             n_labels: int = 4, speed_unit: str = "rad/s", freq_unit: str = "orders") -> hv.Overlay:
-    """|DTE spectrum| at the computed speed nearest ``speed``, against order (or Hz: order × Ω/2π).
-    Each mesh's ``n_labels`` largest lines are labelled on that mesh's own line, in its colour, as
-    mesh harmonics, shaft orders or side-bands; spikes of several meshes are offset side by side."""
+def spectrum_lines(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None,
+                   n_labels: int = 4, freq_unit: str = "orders") -> tuple[float, list[dict[str, Any]]]:
+    """The data of :func:`spectrum`: the computed speed nearest ``speed`` [rad/s] and, per mesh,
+    ``mesh``, ``x`` (order, or Hz = order × Ω/2π; meshes offset side by side), ``amp`` (|DTE| [µm],
+    mean set to 0) and its ``n_labels`` largest named lines ``lx``, ``ly``, ``text``."""
     one = pp.select_speed(ds, speed)
     s = float(one.speed)
     orders = ds.order.values.astype(float)
@@ -200,24 +205,41 @@ def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | N
     shafts = _shaft_orders(ds, shaft_orders)
     n = ds.mesh.size
     step = float(np.min(np.diff(orders))) if orders.size > 1 else 1.0
-    els: list[Any] = []
+    out = []
     for i, mesh in enumerate(ds.mesh.values):
         amp = pp.order_spectrum(one, mesh=mesh, include_mean=True).values * UM
         amp = np.where(orders == 0, 0.0, amp)  # the mean is not a fluctuation
         x = (orders + (i - (n - 1) / 2) * 0.12 * step) * xf
-        els.append(hv.Spikes((x, amp), "spectrum_order", "spectrum_amplitude", label=str(mesh)).opts(
-            color=_color(i), line_width=3, tools=["hover"]))
         own = {str(mesh): mesh_orders[str(mesh)], **mesh_orders}  # a mesh's lines are named after it first
         names = order_labels(orders, own, shafts)
         top = [j for j in np.argsort(amp)[::-1][:n_labels] if amp[j] > 0 and names[j]]
-        if top:
-            lab = pd.DataFrame({"x": x[top], "y": amp[top], "text": [names[j] for j in top]})
+        out.append({"mesh": str(mesh), "x": x, "amp": amp, "lx": x[top], "ly": amp[top],
+                    "text": [names[j] for j in top]})
+    return s, out
+
+
+def spectrum_xlabel(freq_unit: str) -> str:
+    return "frequency [Hz]" if freq_unit == "Hz" else "order of the driver rotation"
+
+
+def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None,
+             n_labels: int = 4, speed_unit: str = "rad/s", freq_unit: str = "orders") -> hv.Overlay:
+    """|DTE spectrum| at the computed speed nearest ``speed``, against order (or Hz: order × Ω/2π).
+    Each mesh's ``n_labels`` largest lines are labelled on that mesh's own line, in its colour, as
+    mesh harmonics, shaft orders or side-bands; spikes of several meshes are offset side by side."""
+    s, lines = spectrum_lines(ds, speed, shaft_orders, n_labels, freq_unit)
+    els: list[Any] = []
+    for i, line in enumerate(lines):
+        els.append(hv.Spikes((line["x"], line["amp"]), "spectrum_order", "spectrum_amplitude",
+                             label=line["mesh"]).opts(color=_color(i), line_width=3, tools=["hover"]))
+        if line["text"]:
+            lab = pd.DataFrame({"x": line["lx"], "y": line["ly"], "text": line["text"]})
             els.append(hv.Labels(lab, ["x", "y"], "text").redim(x="spectrum_order", y="spectrum_amplitude").opts(
                 text_font_size="8pt", text_color=_color(i), text_baseline="bottom",
                 text_align="left" if i % 2 == 0 else "right", xoffset=0))
-    xlabel = "frequency [Hz]" if freq_unit == "Hz" else "order of the driver rotation"
     return hv.Overlay(els).opts(title=f"DTE spectrum at {_speed_text(s, speed_unit)}", min_height=280,
-                                xlabel=xlabel, ylabel="|DTE| [µm]", legend_position="right", **_KW)
+                                xlabel=spectrum_xlabel(freq_unit), ylabel="|DTE| [µm]", legend_position="right",
+                                **_KW)
 
 
 def _regular(v: np.ndarray) -> bool:

@@ -105,8 +105,9 @@ def test_plots_have_their_own_axes(spur):
     for i, a in enumerate(groups):
         for b in groups[i + 1:]:
             assert not (a & b), (a, b)
-    assert not any(p.linked_axes for p in (spur.sf_pane, spur.df_pane, spur.spectrum_pane, spur.dte_pane,
-                                           spur.waterfall_pane))
+    assert not any(p.linked_axes for p in (spur.sf_pane, spur.df_pane, spur.waterfall_pane))
+    spec, dte = spur.spectrum_pane.object, spur.dte_pane.object  # Bokeh figures (changed in place on a tap)
+    assert len({id(r) for r in (spec.x_range, spec.y_range, dte.x_range, dte.y_range)}) == 4
     shape = spur.mode_shape_plot()
     for ov in shape:  # normalised mode shapes fill ±1, whatever a sweep showed before
         assert ov.opts.get("plot").kwargs["ylim"] == (-1.1, 1.1)

@@ -1,0 +1,197 @@
+"""The views that follow the tapped speed, changed in place (issue 16: tap latency).
+
+A tap used to replace the spectrum and DTE plots (new Bokeh figures: the document's model graph
+recomputed, the figures re-sent and the page re-laid out) and to re-evaluate the three speed
+plots' overlays for the selected-speed line (a HoloViews DynamicMap): 2.9 s of server time per tap
+on a loaded 2-core machine, seconds more in the browser. Here
+
+* the spectrum (:func:`~.plots.spectrum_lines`, the data of :func:`~.plots.spectrum`) and the DTE
+  trace are Bokeh figures built once per result; a tap replaces their data sources' columns and
+  their titles, nothing else;
+* the selected-speed line of the SF(TE) / dynamic-factor plots is a Bokeh ``Span`` added by a
+  HoloViews hook when the plot renders; a tap moves it (one number).
+
+The HoloViews functions of :mod:`.plots` stay what notebooks and the HTML export use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+import panel as pn
+import xarray as xr
+from bokeh.models import ColumnDataSource, HoverTool, LabelSet, Legend, LegendItem, Range1d, Span
+from bokeh.plotting import figure
+
+from ..results import postprocess as pp
+from ..results.model_plots import UM, _color
+from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
+
+__all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document"]
+
+_TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
+
+
+def _figure(title: str, xlabel: str, ylabel: str, **kw: Any) -> Any:
+    fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, tools=_TOOLS, sizing_mode="stretch_width",
+                 height=300, min_height=280, **kw)
+    fig.add_layout(Legend(items=[], click_policy="hide"), "right")
+    return fig
+
+
+def spectrum_figure(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None, *,
+                    speed_unit: str = "rad/s", freq_unit: str = "orders") -> tuple[Any, list[Any]]:
+    """|DTE spectrum| at the computed speed nearest ``speed``: one set of spikes and labels per mesh
+    in its colour (what :func:`~.plots.spectrum` draws), as a Bokeh figure to change in place with
+    :func:`update_spectrum`. Returns the figure and its data sources (spikes, labels of each mesh)."""
+    fig = _figure("", spectrum_xlabel(freq_unit), "|DTE| [µm]", x_range=Range1d(0.0, 1.0), y_range=Range1d(0.0, 1.0))
+    sources = []
+    for i in range(ds.mesh.size):
+        src = ColumnDataSource({"spectrum_order": [], "spectrum_amplitude": []})
+        labels = ColumnDataSource({"x": [], "y": [], "text": []})
+        sources += [src, labels]
+        r = fig.segment(x0="spectrum_order", y0=0.0, x1="spectrum_order", y1="spectrum_amplitude", source=src,
+                        line_width=3, line_color=_color(i))
+        fig.legend[0].items.append(LegendItem(label=str(ds.mesh.values[i]), renderers=[r]))
+        fig.add_layout(LabelSet(x="x", y="y", text="text", text_font_size="8pt", text_color=_color(i),
+                                text_baseline="bottom", text_align="left" if i % 2 == 0 else "right",
+                                source=labels))
+    fig.add_tools(HoverTool(tooltips=[("x", "@spectrum_order{0.00}"), ("|DTE| [µm]", "@spectrum_amplitude{0.000}")],
+                            renderers=list(fig.renderers)))
+    update_spectrum((fig, sources), ds, speed, shaft_orders, speed_unit=speed_unit, freq_unit=freq_unit)
+    return fig, sources
+
+
+def update_spectrum(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float,
+                    shaft_orders: Mapping[str, float] | None = None, *, speed_unit: str = "rad/s",
+                    freq_unit: str = "orders") -> float:
+    """Put the spectrum at the computed speed nearest ``speed`` into the sources of
+    ``built = spectrum_figure(…)``; returns that speed [rad/s]."""
+    fig, sources = built
+    s, lines = spectrum_lines(ds, speed, shaft_orders, 4, freq_unit)
+    for line, src, labels in zip(lines, sources[::2], sources[1::2]):
+        src.data = {"spectrum_order": line["x"], "spectrum_amplitude": line["amp"]}
+        labels.data = {"x": line["lx"], "y": line["ly"], "text": line["text"]}
+    x = np.concatenate([line["x"] for line in lines])
+    top = max(float(np.nanmax(line["amp"], initial=0.0)) for line in lines)
+    pad = 0.03 * (float(x.max() - x.min()) or 1.0)
+    # the ranges are set here (not auto-ranged in the browser): one patch, no range sent back
+    fig.x_range.update(start=float(x.min()) - pad, end=float(x.max()) + pad)
+    fig.y_range.update(start=0.0, end=1.18 * top if top > 0 else 1.0)
+    fig.title.text = f"DTE spectrum at {speed_text(s, speed_unit)}"
+    fig.xaxis[0].axis_label = spectrum_xlabel(freq_unit)
+    return s
+
+
+def dte_figure(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> tuple[Any, list[Any]]:
+    """DTE over one base period at the computed speed nearest ``speed``, one line per mesh (a Bokeh
+    figure and its sources, changed in place by :func:`update_dte`)."""
+    deg = np.degrees(ds.angle.values)
+    fig = _figure("", "driver angle [deg]", "DTE [µm]", x_range=Range1d(float(deg.min()), float(deg.max())),
+                  y_range=Range1d(-1.0, 1.0))
+    sources = []
+    for i, m in enumerate(ds.mesh.values):
+        src = ColumnDataSource({"dte_angle": deg, "dte": np.zeros_like(deg)})
+        sources.append(src)
+        r = fig.line("dte_angle", "dte", source=src, line_width=2, line_color=_color(i))
+        fig.legend[0].items.append(LegendItem(label=str(m), renderers=[r]))
+    fig.add_tools(HoverTool(tooltips=[("angle [deg]", "@dte_angle{0.0}"), ("DTE [µm]", "@dte{0.000}")]))
+    update_dte((fig, sources), ds, speed, speed_unit)
+    return fig, sources
+
+
+def update_dte(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> float:
+    """The DTE at the computed speed nearest ``speed`` into ``built = dte_figure(…)``; returns that speed."""
+    fig, sources = built
+    one = pp.select_speed(ds, speed)
+    deg = np.degrees(ds.angle.values)
+    lo, hi = np.inf, -np.inf
+    for m, src in zip(ds.mesh.values, sources):
+        y = one.dte.sel(mesh=m).values * UM
+        src.data = {"dte_angle": deg, "dte": y}
+        lo, hi = min(lo, float(np.nanmin(y))), max(hi, float(np.nanmax(y)))
+    pad = 0.08 * ((hi - lo) or max(abs(hi), 1e-3))
+    fig.y_range.update(start=lo - pad, end=hi + pad)
+    fig.title.text = f"DTE at {speed_text(float(one.speed), speed_unit)}"
+    return float(one.speed)
+
+
+def in_document(model: Any, fn: Callable[[], None]) -> None:
+    """Run ``fn`` (changes of ``model``'s Bokeh properties) now, or in the next tick of the served
+    document the model is in: the server accepts changes of its models only with the document
+    locked, and HoloViews runs a tap's stream callback in an unlocked coroutine. Call on the
+    server's loop (a pool thread posts with :func:`~.runs.page_poster`)."""
+    doc = getattr(model, "document", None)
+    if doc is None or getattr(doc, "session_context", None) is None:
+        fn()
+    else:
+        doc.add_next_tick_callback(fn)
+
+
+class SpeedViews:
+    """The spectrum and DTE panes and the selected-speed lines of one explorer (one session)."""
+
+    def __init__(self) -> None:
+        self.spectrum_pane = pn.pane.Bokeh(None, sizing_mode="stretch_width", min_height=300,
+                                           css_classes=["gf-spectrum"])
+        self.dte_pane = pn.pane.Bokeh(None, sizing_mode="stretch_width", min_height=300, css_classes=["gf-dte"])
+        self.spans: list[Span] = []
+        self._ds: xr.Dataset | None = None  # the result the figures were built for
+        self._built: tuple[Any, Any] | None = None  # (spectrum, DTE) figures with their sources
+        self._location: float | None = None
+
+    def clear(self) -> None:
+        self.spectrum_pane.object = self.dte_pane.object = None
+        self._ds = self._built = None
+
+    def show(self, ds: xr.Dataset, speed: float | None, shaft_orders: Mapping[str, float] | None = None, *,
+             speed_unit: str = "rad/s", freq_unit: str = "orders") -> None:
+        """Spectrum and DTE at ``speed`` [rad/s] (None: the first computed speed) and the selected-speed
+        lines there: new figures for a new result, else one in-place change of the sources, titles and
+        lines (one document patch)."""
+        loc = self._location = None if speed is None else float(speed) * speed_factor(speed_unit)
+        at = float(ds.speed.values[0]) if speed is None else float(speed)
+        spans = list(self.spans)
+
+        def move() -> None:
+            for span in spans:
+                span.update(location=0.0 if loc is None else loc, visible=loc is not None)
+
+        if self._ds is not ds or self._built is None:
+            self._built = (spectrum_figure(ds, at, shaft_orders, speed_unit=speed_unit, freq_unit=freq_unit),
+                           dte_figure(ds, at, speed_unit))
+            self.spectrum_pane.object, self.dte_pane.object = self._built[0][0], self._built[1][0]
+            self._ds = ds
+            if spans:
+                in_document(spans[0], move)
+            return
+        spec, dte = self._built
+
+        def update() -> None:
+            update_spectrum(spec, ds, at, shaft_orders, speed_unit=speed_unit, freq_unit=freq_unit)
+            update_dte(dte, ds, at, speed_unit)
+            move()
+
+        in_document(spec[0], update)
+
+    # ------------------------------------------------------------------ selected-speed line
+
+    def reset_marker(self, speed: float | None, speed_unit: str) -> None:
+        """Forget the lines of replaced plots; new ones start at ``speed`` [rad/s] (None: hidden)."""
+        self.spans = []
+        self._location = None if speed is None else float(speed) * speed_factor(speed_unit)
+
+    def marker_hook(self) -> Callable[[Any, Any], None]:
+        """A HoloViews hook that adds the selected-speed line (red, dotted) to the rendered figure."""
+        def add_span(plot: Any, _element: Any) -> None:
+            fig = plot.state
+            if any("gf-selected-speed" in r.tags for r in fig.center if isinstance(r, Span)):
+                return  # a re-render of the same figure
+            loc = self._location
+            span = Span(location=0.0 if loc is None else loc, dimension="height", line_color="red",
+                        line_dash="dotted", line_width=2, visible=loc is not None, tags=["gf-selected-speed"])
+            fig.add_layout(span)
+            self.spans.append(span)
+        return add_span
