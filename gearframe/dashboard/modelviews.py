@@ -154,4 +154,5 @@ def campbell(md: xr.Dataset, mr: xr.Dataset, speeds: np.ndarray, harmonics: int 
     return hv.Overlay(els).opts(
         title="Campbell diagram: modes (grey) and mesh-order lines", min_height=420, **_KW,
         xlabel=f"driver speed [{speed_unit}]", ylabel="frequency [Hz]", ylim=(0, fmax),
-        xlim=(float(sp.min() * f), float(sp.max() * f)), legend_position="right")
+        xlim=(float(sp.min() * f), float(sp.max() * f)), legend_position="right",
+        legend_limit=len(els) + 1)  # HoloViews drops the legend above 25 glyphs: one mode line each

@@ -18,6 +18,7 @@ from .test_dashboard_browser import (  # noqa: F401
     _clean,
     _tab,
     _text,
+    _titles,
     _unavailable,
     open_logged_page,
     server,
@@ -98,9 +99,6 @@ def test_invalid_speed_count_gives_a_visible_message(page_a):
     _clean(page_a)
 
 
-@pytest.mark.xfail(strict=False, reason="issue 16, open bug: the 40-speed sweep's status sometimes stops at "
-                   "'37/40 speeds (…, about 0 s left)' and never reaches 'done' (seen twice in 4 runs on a loaded "
-                   "machine); the offline check itself passed in the other runs")
 def test_tab_switching_during_a_sweep_stays_offline(page_a, shots):  # noqa: F811
     _tab(page_a, "Sweep")
     _set_input(page_a, ".gf-speeds", "40")
@@ -116,13 +114,10 @@ def test_tab_switching_during_a_sweep_stays_offline(page_a, shots):  # noqa: F81
     _clean(page_a)  # zero failed requests, zero external requests, zero console errors
 
 
-@pytest.mark.xfail(strict=False, reason="issue 16, not met yet: on a loaded 2-core machine a 40-speed sweep and "
-                   "a tap take seconds in the browser (tap 3.4 s median even with no other session); kept "
-                   "running so the figures are printed with -s, not gating CI")
 def test_axis_ranges_after_sweep_and_unit_switch(page_a, shots):  # noqa: F811
     # SF(TE) in rpm: the x range follows the data (40 speeds over 10 … 1600 rad/s of the catalog file)
     page_a.locator(".gf-speed-unit .bk-btn", has_text="rpm").click()
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 90  # every speed plot is rebuilt in rpm (a loaded machine: tens of seconds)
     while not _ranges(page_a, "SF(DTE) against speed") or "rpm" not in _text(page_a.locator(".gf-selected")):
         assert time.monotonic() < deadline
         page_a.wait_for_timeout(200)
@@ -167,7 +162,8 @@ def test_axis_ranges_after_sweep_and_unit_switch(page_a, shots):  # noqa: F811
 
 
 def _tap_latency(pg, n: int = 5) -> list[float]:
-    """Seconds from a click on the SF(TE) plot to the new selected speed on the page."""
+    """Seconds from a click on the SF(TE) plot to the new selected speed on the page and the spectrum's
+    title at that speed in the browser's document (the spectrum data comes in the same patch)."""
     _tab(pg, "Sweep")
     sel = pg.locator(".gf-selected")
     box = pg.locator(".gf-sfte .bk-Canvas").first.bounding_box() or pg.locator(".gf-sfte canvas").first.bounding_box()
@@ -181,14 +177,16 @@ def _tap_latency(pg, n: int = 5) -> list[float]:
             if time.perf_counter() - t0 > 15:
                 break
             pg.wait_for_timeout(10)
+        speed = _text(sel).split("Selected speed:")[-1].split("rad/s")[0].strip()
+        while not any(t.startswith(f"DTE spectrum at {speed} rad/s") for t in _titles(pg)):
+            if time.perf_counter() - t0 > 15:
+                break
+            pg.wait_for_timeout(10)
         out.append(time.perf_counter() - t0)
         pg.wait_for_timeout(300)
     return out
 
 
-@pytest.mark.xfail(strict=False, reason="issue 16, not met yet: on a loaded 2-core machine a 40-speed sweep and "
-                   "a tap take seconds in the browser (tap 3.4 s median even with no other session); kept "
-                   "running so the figures are printed with -s, not gating CI")
 def test_two_sessions_one_sweeping_other_taps(browser, server, page_a):  # noqa: F811
     page_b = _open(browser, server)
     try:

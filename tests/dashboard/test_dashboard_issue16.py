@@ -247,3 +247,19 @@ def test_speed_dependent_campbell_view():
     view = a.campbell_view()
     panes = [p for p in view.select(pn.pane.HoloViews)] if hasattr(view, "select") else []
     assert len(panes) == 2
+
+
+def test_campbell_legend_names_every_line(spur):
+    """The Campbell tab's legend (HoloViews drops a legend above ``legend_limit`` = 25 glyphs and the
+    diagram has one line per mode): mesh-order harmonics, shaft orders and the crossings are listed."""
+    ov = spur.campbell_plot()
+    assert len(ov) > 25  # more glyphs than HoloViews' default legend limit
+    fig = hv.render(ov, backend="bokeh")
+    (legend,) = fig.legend
+    names = [it.label.value if hasattr(it.label, "value") else it.label for it in legend.items]
+    z1 = 27  # pinion teeth of single_stage_spur: mesh order 27 of the driver (input shaft)
+    assert names[:3] == ["1×f_stage1", "2×f_stage1", "3×f_stage1"] and "crossings" in names, names
+    assert {"1×input", "1×output"} <= set(names), names
+    # the legend's 1×f_stage1 line is f = z1 Ω / 2π (the Campbell crossing formula)
+    line = [el for el in ov if type(el) is hv.Curve and el.label == "1×f_stage1"][0]
+    np.testing.assert_allclose(line.dimension_values(1), z1 * line.dimension_values(0) / (2 * math.pi), rtol=1e-9)
