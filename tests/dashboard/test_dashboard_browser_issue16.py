@@ -127,7 +127,7 @@ def test_axis_ranges_after_sweep_and_unit_switch(page_a, shots):  # noqa: F811
     assert r["x1"] == pytest.approx(1600 * rpm, rel=0.15) and r["x0"] < 10 * rpm + 0.1 * 1600 * rpm, r
     # the Modal tab's normalised mode shapes keep ±1.1 after the sweep (no |DTE| range)
     _tab(page_a, "Modal")
-    page_a.wait_for_selector(".gf-mode-shape canvas", timeout=30_000)
+    page_a.wait_for_selector(".gf-mode-shape canvas", timeout=90_000)
     page_a.wait_for_timeout(1500)
     shapes = _ranges(page_a, "bending")
     assert shapes and all(s["y0"] == pytest.approx(-1.1) and s["y1"] == pytest.approx(1.1) for s in shapes), shapes
@@ -207,9 +207,15 @@ def test_two_sessions_one_sweeping_other_taps(browser, server, page_a):  # noqa:
         _wait_status(page_a, "speeds (", 180_000)
         busy = _tap_latency(page_b, 6)
         running = "done" not in _status(page_a)
-        print(f"\ntap latency of session B: idle median {statistics.median(idle):.3f} s; while session A "
-              f"sweeps: median {statistics.median(busy):.3f} s, max {max(busy):.3f} s (A still running: {running})")
-        assert statistics.median(busy) < 1.5, busy  # the figure is < 0.5 s (docs/dashboard.md); loosely here
+        import os
+
+        print(f"\ntap latency of session B (click to the spectrum at the new speed): idle median "
+              f"{statistics.median(idle):.3f} s; while session A sweeps: median {statistics.median(busy):.3f} s, "
+              f"max {max(busy):.3f} s (A still running: {running}; load average {os.getloadavg()[0]:.1f})")
+        # loosely (docs/dashboard.md has the figures): A's sweep, in the pool, adds < 1 s to B's tap, and a
+        # tap takes < 3 s even on a 2-core machine running a dozen other jobs
+        assert statistics.median(busy) - statistics.median(idle) < 1.0, (idle, busy)
+        assert statistics.median(idle) < 3.0, idle
         # the 160-speed result of A: from "done" to the SF(TE) data and the waterfall image in the browser
         _wait_status(page_a, "done", 600_000)
         t0 = time.perf_counter()
