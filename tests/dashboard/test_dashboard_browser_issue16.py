@@ -187,6 +187,7 @@ def _tap_latency(pg, n: int = 5) -> list[float]:
     return out
 
 
+@pytest.mark.timeout(1800)  # type A at 160 speeds with gyroscopic terms: > 10 min on a loaded 2-core machine
 def test_two_sessions_one_sweeping_other_taps(browser, server, page_a):  # noqa: F811
     page_b = _open(browser, server)
     try:
@@ -217,7 +218,7 @@ def test_two_sessions_one_sweeping_other_taps(browser, server, page_a):  # noqa:
         assert statistics.median(busy) - statistics.median(idle) < 1.0, (idle, busy)
         assert statistics.median(idle) < 3.0, idle
         # the 160-speed result of A: from "done" to the SF(TE) data and the waterfall image in the browser
-        _wait_status(page_a, "done", 600_000)
+        _wait_status(page_a, "done", 1_500_000)
         t0 = time.perf_counter()
         page_a.locator(".gf-waterfall canvas").first.wait_for(timeout=30_000)
         deadline = time.monotonic() + 30
