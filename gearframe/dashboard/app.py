@@ -24,7 +24,9 @@ import param
 
 from . import export, plots
 from .layout import SYSTEM_FONT, Fast, LocalFast, Views, btn, named, page
+from .nonlinear import BranchState
 from .state import DEVIATION_TEMPLATES, _split_quantity, deviation_templates
+from .svgexport import svg_widgets
 
 hv.Store.set_current_backend("bokeh")
 
@@ -144,6 +146,8 @@ class Explorer(Views, pn.viewable.Viewer):
         self.waterfall_pane = _hv_pane("gf-waterfall", 340)
         self.compare_pane = _hv_pane("gf-compare", 320)
         self.difference_pane = _hv_pane("gf-difference", 260)
+        self.nonlinear = BranchState(self)  # the Nonlinear tab (nonlinear.py)
+        self.svg_select, self.svg_download = svg_widgets(self)  # any plot as SVG (svgexport.py)
         self._taps: list = []
         self._marker = hv.streams.Stream.define("SelectedSpeed", speed=None)()
         self._sync_error()

@@ -11,6 +11,7 @@ from typing import Any
 import panel as pn
 import param
 
+from . import planetary
 from .state import ExplorerState
 
 __all__ = ["SYSTEM_FONT", "Fast", "LocalFast", "Views", "page", "btn", "named"]
@@ -70,6 +71,8 @@ class Views(ExplorerState):
     def overview_view(self) -> pn.viewable.Viewable:
         if self.model is None:
             return pn.pane.Markdown("No model loaded.")
+        if self.is_planetary():
+            return planetary.model_view(self)
         t = self.tables()
         desc = self.model.spec.description or ""
         df = dict(index=False, sizing_mode="stretch_width")
@@ -94,6 +97,8 @@ class Views(ExplorerState):
 
     @param.depends("model")
     def quasi_static_view(self) -> pn.viewable.Viewable:
+        if self.is_planetary():
+            return pn.pane.Markdown(planetary.notice())
         if self.quasi_static_ds is None:
             return pn.pane.Markdown("No model loaded.")
         return pn.pane.HoloViews(self.quasi_static_plot(), sizing_mode="stretch_width", min_height=720,
@@ -101,6 +106,8 @@ class Views(ExplorerState):
 
     @param.depends("model", "selected_mode", "speed_unit")
     def modal_view(self) -> pn.viewable.Viewable:
+        if self.is_planetary():
+            return pn.pane.Markdown(planetary.notice("the FE mode view") + " The lumped modes are listed there.")
         if self.modal_ds is None:
             return pn.pane.Markdown("No model loaded.")
         table = pn.widgets.Tabulator(self.modal_table(), show_index=False, height=560, selectable=1,
@@ -120,6 +127,8 @@ class Views(ExplorerState):
 
     @param.depends("model", "speed_unit", "speed_range", "campbell_ds", "campbell_status")
     def campbell_view(self) -> pn.viewable.Viewable:
+        if self.is_planetary():
+            return pn.pane.Markdown(planetary.notice())
         if self.modal_ds is None:
             return pn.pane.Markdown("No model loaded.")
         go = btn(pn.widgets.Button, "Speed-dependent modes (gf.campbell, whirl)", "light",
@@ -190,6 +199,7 @@ class Views(ExplorerState):
                              "TE in µm, forces in N, stiffness in N/µm. Catalog systems are the paper's "
                              "single-stage, type A and type B trains. Edit deviations and run speed sweeps "
                              "in the **Sweep** tab; every plot's toolbar saves a PNG."),
+                         self.svg_select, self.svg_download,
                          sizing_mode="stretch_width")
 
     def tabs(self) -> pn.Tabs:
@@ -199,6 +209,7 @@ class Views(ExplorerState):
                                            pn.panel(self.modal_view), sizing_mode="stretch_width")),
                        ("Campbell", pn.panel(self.campbell_view)),
                        ("Sweep", self.sweep_view()), ("Compare", self.compare_view()),
+                       ("Nonlinear", self.nonlinear.view()),
                        dynamic=True, sizing_mode="stretch_width", css_classes=["gf-tabs"])
 
 

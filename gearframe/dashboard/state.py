@@ -112,6 +112,12 @@ class ExplorerState(RunState):
         else:
             self.system = key  # triggers _load_system
 
+    def is_planetary(self) -> bool:
+        """True when the model is a lumped planetary set without FE gear meshes (the Model tab shows
+        its layout and modes by type; the FE tabs say why they are empty)."""
+        m = self.model
+        return m is not None and bool(m.spec.planetary_sets) and not m.spec.meshes
+
     def n_modal(self) -> int:
         """Modes listed in the Modal tab: the retained modes, at least 40 (type A's tooth modes
         are 28, 29 and 38)."""
@@ -121,6 +127,11 @@ class ExplorerState(RunState):
         from ..api import mesh_report, modal, quasi_static
         from ..system.assemble import assemble
 
+        if model.spec.planetary_sets and not model.spec.meshes:  # lumped planetary set only (issue 15)
+            from .planetary import set_planetary
+
+            set_planetary(self, model)
+            return
         try:
             system = assemble(model)
             mr = mesh_report(model)

@@ -1,0 +1,218 @@
+"""The Nonlinear tab: the branch of periodic orbits through contact loss (issue 14 item 7, issue 16).
+
+:class:`BranchState` runs ``gf.continuation(model, speed=(a, b), solver=…)`` and, for
+the speeds of the sweep overlay, ``gf.run(model, speeds, solver, direction="up")`` and
+``direction="down"`` in the server's shared process pool (:func:`.pool.shared_pool`, off
+the event loop), and draws them with :func:`gearframe.results.branch_hv.branch_plot`.
+It holds a reference to the explorer (the edited model, modes, damping, speed unit)
+and no widget; :meth:`BranchState.view` lays out the tab.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+from typing import Any
+
+import numpy as np
+import param
+import xarray as xr
+
+from .. import InputError
+from .runs import MAX_SPEED, MAX_SPEEDS
+
+__all__ = ["BranchState", "branch_job", "branch_solvers"]
+
+RPM = 60.0 / (2.0 * np.pi)  # rad/s -> rpm
+
+
+def branch_solvers() -> list[str]:
+    """Installed solvers with a branch hook (``follow_branch``: continuation in speed)."""
+    from .. import plugins
+
+    out = []
+    for name in plugins.available("solvers"):
+        try:
+            if hasattr(plugins.get("solvers", name), "follow_branch"):
+                out.append(name)
+        except Exception:  # a broken plugin is not offered
+            continue
+    return out or ["hbm"]
+
+
+def branch_job(model: Any, start: float, stop: float, n_sweep: int, solver: str,
+               opts: dict[str, Any]) -> dict[str, xr.Dataset | None]:
+    """What a worker runs: the branch from ``start`` to ``stop`` [rad/s] and, when ``n_sweep`` > 0,
+    the run-up and run-down of ``gf.run`` on ``n_sweep`` speeds of that range."""
+    import warnings
+
+    from ..analysis.continuation import continuation
+    from ..api import run
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        out: dict[str, xr.Dataset | None] = {"branch": continuation(model, speed=(start, stop), solver=solver,
+                                                                    **opts), "up": None, "down": None}
+        if n_sweep > 0:
+            lo, hi = sorted((start, stop))
+            speeds = np.linspace(lo, hi, int(n_sweep))
+            for d in ("up", "down"):
+                out[d] = run(model, speeds, solver=solver, direction=d, **opts)
+    return out
+
+
+class BranchState(param.Parameterized):
+    """Options, status and results of the Nonlinear tab of one explorer session."""
+
+    solver = param.Selector(default=None, objects=[], doc="solver with continuation (hbm)")
+    start = param.Number(default=None, allow_None=True, doc="branch start speed [rad/s]")
+    stop = param.Number(default=None, allow_None=True, doc="branch end speed [rad/s]")
+    n_sweep = param.Integer(default=8, doc=f"speeds of the gf.run run-up/run-down overlay (0: none; ≤ {MAX_SPEEDS})")
+    mesh = param.Selector(default=None, objects=[], allow_None=True, doc="mesh whose SF(TE) is drawn")
+    branch = param.Parameter(default=None, precedence=-1, doc="gf.continuation dataset")
+    up = param.Parameter(default=None, precedence=-1, doc="gf.run(..., direction='up') dataset")
+    down = param.Parameter(default=None, precedence=-1, doc="gf.run(..., direction='down') dataset")
+    running = param.Boolean(default=False, precedence=-1)
+    status = param.String(default="", precedence=-1)
+
+    def __init__(self, explorer: Any, **params: Any) -> None:
+        super().__init__(**params)
+        self.explorer = explorer
+        names = branch_solvers()
+        self.param.solver.objects = names
+        self.solver = names[0]
+        self._future: Any = None
+        explorer.param.watch(lambda _e: self.reset(), "model")
+        self.reset()
+
+    def reset(self) -> None:
+        """A new model: forget the branch, start from the model's speed range and meshes."""
+        m = self.explorer.model
+        meshes = [] if m is None else [mm.name for mm in m.spec.meshes]
+        self.param.mesh.objects = meshes
+        with param.parameterized.batch_call_watchers(self):
+            self.mesh = meshes[0] if meshes else None
+            if m is not None and m.spec.meshes:
+                sp = m.spec.operation.speed
+                self.start, self.stop = float(sp.start), float(sp.stop)
+            self.branch = self.up = self.down = None
+            self.status = ""
+
+    def check(self) -> str:
+        """'' when the inputs are valid, else the message the tab shows."""
+        m = self.explorer.model
+        if m is None or not m.spec.meshes:
+            return "Nonlinear branch: this model has no FE gear mesh (planetary sets: see the Model tab)"
+        a, b, n = self.start, self.stop, self.n_sweep
+        if a is None or b is None or not (np.isfinite(a) and np.isfinite(b)):
+            return f"Branch speed range: both ends must be numbers, got {a} … {b}"
+        if not (0 < a <= MAX_SPEED and 0 < b <= MAX_SPEED) or a == b:
+            return (f"Branch speed range: need two different speeds in 0 … {MAX_SPEED:.0f} rad/s "
+                    f"(start > stop is a run-down), got {a:g} … {b:g} rad/s")
+        if n is None or not 0 <= int(n) <= MAX_SPEEDS:
+            return f"Sweep overlay: the number of speeds must be 0 … {MAX_SPEEDS}, got {n}"
+        return ""
+
+    def options(self) -> dict[str, Any]:
+        e = self.explorer
+        return {"modes": int(e.modes), "damping": float(e.damping)}
+
+    def run(self, blocking: bool = False) -> dict[str, Any] | None:
+        """Compute the branch (and sweeps) in the shared pool; ``blocking`` (tests, notebooks) waits."""
+        if self.running:
+            return None
+        msg = self.check()
+        if msg:
+            self.status = msg
+            return None
+        try:
+            model = self.explorer.run_model()
+        except InputError as exc:
+            self.status = str(exc)
+            return None
+        from .pool import shared_pool
+
+        args = (model, float(self.start), float(self.stop), int(self.n_sweep), self.solver, self.options())
+        self.param.update(running=True, status=f"following the branch {self.start:g} → {self.stop:g} rad/s "
+                                               f"with {self.solver} (continuation in the server's pool)…")
+        fut = shared_pool().submit(branch_job, *args)
+        self._future = fut
+        if blocking:
+            try:
+                self._done(fut.result())
+            except Exception as exc:
+                self._fail(exc)
+            return {"branch": self.branch, "up": self.up, "down": self.down}
+        doc = self.explorer._curdoc()
+        post = partial(self.explorer._post, doc)
+
+        def done(f: Any) -> None:
+            exc = f.exception()
+            post(partial(self._fail, exc) if exc is not None else partial(self._done, f.result()))
+
+        fut.add_done_callback(done)
+        return None
+
+    def _fail(self, exc: BaseException) -> None:
+        msg = str(exc) if isinstance(exc, InputError) else f"branch failed: {type(exc).__name__}: {exc}"
+        self.param.update(running=False, status=msg)
+
+    def _done(self, out: dict[str, Any]) -> None:
+        br = out["branch"]
+        folds = br.speed.values[br.bifurcation.values == "fold"]
+        pds = br.speed.values[br.bifurcation.values == "period_doubling"]
+        f = RPM if self.explorer.speed_unit == "rpm" else 1.0
+        unit = self.explorer.speed_unit
+
+        def fmt(v: np.ndarray) -> str:
+            return ", ".join(f"{s * f:.1f}" for s in v) + f" {unit}" if v.size else "none"
+
+        with param.parameterized.batch_call_watchers(self):
+            self.branch, self.up, self.down = br, out["up"], out["down"]
+            self.running = False
+            self.status = (f"done: {br.sizes['point']} points, {int((~br.stable.values).sum())} unstable, "
+                           f"{br.attrs.get('status', '')}; folds at {fmt(folds)}; period doublings at {fmt(pds)}")
+
+    def plot(self) -> Any:
+        """The branch view (:func:`~gearframe.results.branch_hv.branch_plot`) of the current results."""
+        from ..results.branch_hv import branch_plot
+
+        if self.branch is None:
+            raise RuntimeError("no branch yet: call run(blocking=True) first")
+        sweeps = [d for d in (self.up, self.down) if d is not None]
+        mesh = self.mesh if self.mesh is not None else 0
+        return branch_plot(self.branch, "sf_te", mesh, sweeps=sweeps, speed_unit=self.explorer.speed_unit,
+                           label=f"SF(TE) {mesh}")
+
+    def view(self) -> Any:
+        """The Nonlinear tab (widgets and the plot)."""
+        import panel as pn
+
+        from .layout import btn
+
+        w = pn.widgets
+        go = btn(w.Button, "Follow the branch", "primary", css_classes=["gf-branch-go"])
+        go.on_click(lambda _e: self.run())
+
+        @param.depends(self.param.branch, self.param.mesh, self.explorer.param.speed_unit)
+        def plot_pane(*_values: Any) -> Any:
+            if self.branch is None:
+                return pn.pane.Markdown("Pick a speed range (a few tens of rad/s around a critical speed at low "
+                                        "torque) and press *Follow the branch*.")
+            return pn.pane.HoloViews(self.plot(), sizing_mode="stretch_width", min_height=420, linked_axes=False,
+                                     css_classes=["gf-branch"])
+
+        controls = pn.Column(
+            w.Select.from_param(self.param.solver, name="Solver (continuation)"),
+            pn.Row(w.FloatInput.from_param(self.param.start, name="Branch from [rad/s]", css_classes=["gf-br-a"]),
+                   w.FloatInput.from_param(self.param.stop, name="to [rad/s]", css_classes=["gf-br-b"])),
+            w.IntInput.from_param(self.param.n_sweep, name="Speeds of the run-up / run-down overlay (0: none)"),
+            w.Select.from_param(self.param.mesh, name="Mesh"), go,
+            pn.pane.Markdown(self.param.status, css_classes=["gf-branch-status"]),
+            pn.pane.Markdown("Harmonic balance through contact loss, pseudo-arclength continuation in speed "
+                             "(`gf.continuation`); Floquet stability: **solid stable, dashed unstable**, "
+                             "○ fold, □ period doubling; ▲ / ▼ `gf.run(solver='hbm')` run-up / run-down (they "
+                             "differ where two stable orbits coexist); dotted grey: separated fraction of the "
+                             "period (right axis). Modes and damping are those of the Sweep tab."),
+            width=380)
+        return pn.Row(controls, pn.panel(plot_pane, sizing_mode="stretch_width"), sizing_mode="stretch_width")
+
