@@ -2,7 +2,7 @@
 
 The bokeh plots of the dashboard and of :mod:`gearframe.results` are re-drawn with
 HoloViews' matplotlib backend and written by matplotlib's SVG writer: vector paths of
-the data (one ``<path>`` per curve with one vertex per point), text kept as text.
+the data (one ``<path>`` per curve with one vertex per point: path simplification is off), text kept as text.
 Options set for the bokeh backend only (``responsive``, ``line_dash``…) do not
 carry over; data, dimensions, labels and titles do.
 """
@@ -39,13 +39,15 @@ def plot_svg(obj: Any, width_in: float = 9.0, height_in: float = 5.0) -> str:
     from .plots import _hv
 
     _hv()  # both backends loaded
-    fig = hv.render(static(obj), backend="matplotlib")
+    with matplotlib.rc_context({"path.simplify": False}):  # every data point a vertex
+        fig = hv.render(static(obj), backend="matplotlib")
     hv.Store.set_current_backend("bokeh")
     try:
         if not isinstance(obj, hv.Layout):
             fig.set_size_inches(width_in, height_in)
         buf = io.StringIO()
-        fig.savefig(buf, format="svg", bbox_inches="tight")
+        with matplotlib.rc_context({"path.simplify": False}):  # every data point a vertex
+            fig.savefig(buf, format="svg", bbox_inches="tight")
     finally:
         plt.close(fig)
     return buf.getvalue()
