@@ -112,6 +112,22 @@ class BranchState(param.Parameterized):
             return f"Sweep overlay: the number of speeds must be 0 … {MAX_SPEEDS}, got {n}"
         return ""
 
+    def _torque(self) -> float | None:
+        m = self.explorer.model
+        return None if m is None else float(m.spec.operation.torque)
+
+    def set_torque(self, torque_nm: float | None) -> bool:
+        """Change the driver torque [N·m] of the explorer's model (re-validated; the branch is reset)."""
+        if torque_nm is None or not np.isfinite(torque_nm) or torque_nm <= 0:
+            self.status = f"Driver torque: must be a number > 0 N·m, got {torque_nm}"
+            return False
+        if self._torque() is not None and abs(torque_nm - self._torque()) <= 1e-12 * abs(torque_nm):
+            return True
+        ok = self.explorer.set_torque(float(torque_nm))
+        if not ok:
+            self.status = self.explorer.error
+        return ok
+
     def options(self) -> dict[str, Any]:
         e = self.explorer
         return {"modes": int(e.modes), "damping": float(e.damping)}
@@ -187,11 +203,15 @@ class BranchState(param.Parameterized):
         """The Nonlinear tab (widgets and the plot)."""
         import panel as pn
 
-        from .layout import btn
+        from .layout import btn, named
 
         w = pn.widgets
         go = btn(w.Button, "Follow the branch", "primary", css_classes=["gf-branch-go"])
         go.on_click(lambda _e: self.run())
+        torque = named(w.FloatInput, "Driver torque [N·m] (light loads separate the teeth)",
+                       value=self._torque(), css_classes=["gf-br-torque"])
+        torque.param.watch(lambda e: self.set_torque(e.new), "value")
+        self.explorer.param.watch(lambda _e: setattr(torque, "value", self._torque()), "model")
 
         @param.depends(self.param.branch, self.param.mesh, self.explorer.param.speed_unit)
         def plot_pane(*_values: Any) -> Any:
@@ -202,7 +222,7 @@ class BranchState(param.Parameterized):
                                      css_classes=["gf-branch"])
 
         controls = pn.Column(
-            w.Select.from_param(self.param.solver, name="Solver (continuation)"),
+            w.Select.from_param(self.param.solver, name="Solver (continuation)"), torque,
             pn.Row(w.FloatInput.from_param(self.param.start, name="Branch from [rad/s]", css_classes=["gf-br-a"]),
                    w.FloatInput.from_param(self.param.stop, name="to [rad/s]", css_classes=["gf-br-b"])),
             w.IntInput.from_param(self.param.n_sweep, name="Speeds of the run-up / run-down overlay (0: none)"),

@@ -213,3 +213,21 @@ def test_nonlinear_tab_through_the_dashboard() -> None:
     np.testing.assert_allclose(np.sort([c for el in ov if el.group == "Fold" for c in el.dimension_values(0)]), folds)
     svg = svg_file(app, "nonlinear branch")
     assert svg is not None and "</svg>" in svg.getvalue(), app.error
+
+
+def test_branch_torque_input() -> None:
+    """The tab's torque box edits the explorer's model (halving the torque halves the static mesh force
+    F = T / r_b, as in test_dashboard_issue16); a torque ≤ 0 is refused with a message."""
+    from gearframe.dashboard import Explorer
+
+    app = Explorer(system="single_stage_spur", modes=10)
+    f0 = float(app.mesh_report_ds.static_mesh_force.values[0])
+    assert app.nonlinear.set_torque(750.0) and app.torque() == pytest.approx(750.0)
+    assert app.system == "single_stage_spur (edited)" and app.nonlinear.status == ""
+    mr = app.mesh_report_ds
+    f1 = float(mr.static_mesh_force.values[0])
+    assert f1 == pytest.approx(f0 / 2, rel=1e-6)
+    assert f1 == pytest.approx(750.0 / float(mr.base_radius_pinion.values[0]), rel=1e-3)  # F = T / r_b
+    for bad in (0.0, -5.0, float("nan"), None):
+        assert not app.nonlinear.set_torque(bad) and "must be a number > 0" in app.nonlinear.status
+    assert app.torque() == pytest.approx(750.0)
