@@ -1,0 +1,94 @@
+"""Issue 16 / 14 item 7 in headless Debian chromium: the planetary Model tab, the SVG download, and
+the Nonlinear tab (a branch computed in the server's pool). Uses the server of
+``test_dashboard_browser``; screenshots ``dashboard-planetary.png`` and ``dashboard-nonlinear.png``
+go to ``$GEARFRAME_SCREENSHOTS``."""
+
+from __future__ import annotations
+
+import re
+import time
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from .test_dashboard_browser import _clean, _tab, _text, open_logged_page, server, shots  # noqa: F401
+from .test_dashboard_browser_issue16 import browser  # noqa: F401
+
+pytestmark = [pytest.mark.timeout(900), pytest.mark.browser, pytest.mark.slow]
+
+
+@pytest.fixture(scope="module")
+def pg(browser, server):  # noqa: F811
+    p = open_logged_page(browser, server, {"width": 1600, "height": 1100}, 120_000)
+    yield p
+    p.close()
+
+
+def _pick_system(p, name: str) -> None:
+    p.locator(".gf-system select").select_option(name)
+
+
+def _bokeh_texts(p, css: str) -> str:
+    return " ".join(p.evaluate("""(css) => { const out = []; for (const d of window.Bokeh.documents)
+        for (const m of d.all_models) if (m.css_classes && m.css_classes.includes(css))
+            out.push(String(m.text || m.object || '')); return out; }""", css))
+
+
+def _column_lengths(p, column: str) -> list[int]:
+    return p.evaluate("""(col) => { const out = []; for (const doc of window.Bokeh.documents)
+        for (const m of doc.all_models) { if (m.constructor.name !== "ColumnDataSource") continue;
+            const d = m.data; const v = d instanceof Map ? d.get(col) : d[col]; if (v) out.push(v.length); }
+        return out; }""", column)
+
+
+def test_planetary_model_tab_and_svg_download(pg, shots):  # noqa: F811
+    _pick_system(pg, "planetary_lin_parker")
+    pg.locator(".gf-planetary-layout canvas").first.wait_for(timeout=120_000)
+    pg.locator(".gf-planetary-modes canvas").first.wait_for(timeout=60_000)
+    assert "rotational" in _text(pg.locator(".gf-planetary-table"))
+    pg.wait_for_timeout(1500)
+    pg.screenshot(path=str(shots / "dashboard-planetary.png"), full_page=True)
+    sel = pg.locator(".gf-svg-select select")
+    deadline = time.monotonic() + 30
+    while "planetary layout" not in sel.inner_text():
+        assert time.monotonic() < deadline
+        pg.wait_for_timeout(250)
+    sel.select_option("planetary layout")
+    pg.wait_for_timeout(500)
+    with pg.expect_download(timeout=120_000) as dl:
+        pg.locator(".gf-svg button, .gf-svg a").first.click()
+    svg = open(dl.value.path(), encoding="utf-8").read()
+    root = ET.fromstring(svg.encode())
+    assert root.tag == "{http://www.w3.org/2000/svg}svg"
+    circles = [d for d in re.findall(r'<path[^>]* d="([^"]+)"', svg) if d.count("L") == 180]
+    assert len(circles) >= 7  # sun, ring, carrier circle, 4 planets: 181 points each
+    _clean(pg)
+
+
+def _set(p, css: str, value: str) -> None:
+    box = p.locator(f"{css} input")
+    box.fill(value)
+    box.press("Enter")
+    p.wait_for_timeout(400)
+
+
+def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
+    _pick_system(pg, "single_stage_spur_long_relief")
+    pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
+    _tab(pg, "Nonlinear")
+    pg.locator(".gf-br-torque input").wait_for(timeout=30_000)
+    _set(pg, ".gf-br-torque", "75")
+    pg.wait_for_timeout(3000)  # the edited model is re-validated and loaded
+    _set(pg, ".gf-br-a", "315")
+    _set(pg, ".gf-br-b", "335")
+    pg.locator(".gf-branch-go button").click()
+    deadline = time.monotonic() + 800
+    while "done:" not in _bokeh_texts(pg, "gf-branch-status"):
+        assert time.monotonic() < deadline, _bokeh_texts(pg, "gf-branch-status")
+        pg.wait_for_timeout(1000)
+    assert "folds at" in _bokeh_texts(pg, "gf-branch-status")
+    pg.locator(".gf-branch canvas").first.wait_for(timeout=60_000)
+    pg.wait_for_timeout(2000)
+    assert sum(_column_lengths(pg, "branch_y")) > 20  # the branch's points reached the browser
+    pg.screenshot(path=str(shots / "dashboard-nonlinear.png"), full_page=True)
+    _clean(pg)
