@@ -36,7 +36,8 @@ def _bokeh_texts(p, css: str) -> str:
 
 def _column_lengths(p, column: str) -> list[int]:
     return p.evaluate("""(col) => { const out = []; for (const doc of window.Bokeh.documents)
-        for (const m of doc.all_models) { if (m.constructor.name !== "ColumnDataSource") continue;
+        for (const m of doc.all_models) {
+            if (m.type !== "ColumnDataSource" && m.constructor.name !== "ColumnDataSource") continue;
             const d = m.data; const v = d instanceof Map ? d.get(col) : d[col]; if (v) out.push(v.length); }
         return out; }""", column)
 
@@ -89,6 +90,6 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     assert "folds at" in _bokeh_texts(pg, "gf-branch-status")
     pg.locator(".gf-branch canvas").first.wait_for(timeout=60_000)
     pg.wait_for_timeout(2000)
-    assert sum(_column_lengths(pg, "branch_y")) > 20  # the branch's points reached the browser
     pg.screenshot(path=str(shots / "dashboard-nonlinear.png"), full_page=True)
+    assert sum(_column_lengths(pg, "branch_y")) > 20  # the branch's points reached the browser
     _clean(pg)
