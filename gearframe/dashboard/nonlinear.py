@@ -57,6 +57,7 @@ def branch_job(model: Any, start: float, stop: float, n_sweep: int, solver: str,
             speeds = np.linspace(lo, hi, int(n_sweep))
             for d in ("up", "down"):
                 out[d] = run(model, speeds, solver=solver, direction=d, **opts)
+                out[d].attrs["direction"] = d
     return out
 
 
@@ -194,7 +195,7 @@ class BranchState(param.Parameterized):
 
         if self.branch is None:
             raise RuntimeError("no branch yet: call run(blocking=True) first")
-        sweeps = [d for d in (self.up, self.down) if d is not None]
+        sweeps = {k: d for k, d in (("up", self.up), ("down", self.down)) if d is not None}
         mesh = self.mesh if self.mesh is not None else 0
         return branch_plot(self.branch, "sf_te", mesh, sweeps=sweeps, speed_unit=self.explorer.speed_unit,
                            label=f"SF(TE) {mesh}")

@@ -11,13 +11,13 @@ coexistence of two stable orbits (the jump and hysteresis of the softening conta
 
     from gearframe.results.branch_hv import branch_plot
     up = gf.continuation(model, speed=(310, 340))
-    branch_plot(up, sweeps=[gf.run(model, speeds, solver="hbm"),
-                            gf.run(model, speeds, solver="hbm", direction="down")])
+    branch_plot(up, sweeps={"up": gf.run(model, speeds, solver="hbm", direction="up"),
+                            "down": gf.run(model, speeds, solver="hbm", direction="down")})
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -62,18 +62,23 @@ def branch_segments(stable: np.ndarray) -> list[tuple[slice, bool]]:
     return out
 
 
-def _sweep_label(run: xr.Dataset) -> str:
-    d = run.attrs.get("direction", "up")
-    return f"gf.run hbm run-{'down' if d == 'down' else 'up'}"
+def _direction(run: xr.Dataset, key: str | None = None) -> str | None:
+    """'up', 'down' or None: the mapping key, else ``attrs['direction']``, else ``attrs['solver_options']``."""
+    d = key or run.attrs.get("direction")
+    if d is None:
+        opts = str(run.attrs.get("solver_options", ""))
+        d = "down" if "'direction': 'down'" in opts or '"direction": "down"' in opts else None
+    return d if d in ("up", "down") else None
 
 
 def branch_plot(ds: xr.Dataset, var: str = "sf_te", mesh: int | str = 0, *, scale: float = 1e6,
-                speed_unit: str = "rad/s", x: str | None = None, sweeps: Sequence[xr.Dataset] = (),
+                speed_unit: str = "rad/s", x: str | None = None, sweeps: Sequence[xr.Dataset] | Mapping[str, xr.Dataset] = (),
                 separation: bool = True, label: str = "branch", unit: str = "µm", color: str = _COLOURS[0]) -> Any:
     """The branch ``ds`` as a HoloViews overlay (bokeh backend).
 
     ``var``/``mesh``/``scale``: the amplitude measure (default SF(TE) of mesh 0 in µm);
-    ``sweeps``: run datasets of the ``hbm`` solver (``attrs['direction']``) drawn as markers;
+    ``sweeps``: run datasets of the ``hbm`` solver drawn as markers, a list (direction from
+    ``attrs['direction']``) or a mapping ``{"up": ds, "down": ds}``;
     ``separation``: the separated fraction of the period of that mesh on a second y axis.
     Element groups: ``Stable`` / ``Unstable`` (curves), ``Fold`` / ``Period_doubling``,
     ``Sweep`` (scatters), ``Separation``; the dimension names are the plot's own
@@ -101,13 +106,15 @@ def branch_plot(ds: xr.Dataset, var: str = "sf_te", mesh: int | str = 0, *, scal
             parts.append(hv.Scatter((xv[k], yv[k]), kx, ky, group=kind.capitalize(),
                                     label=kind.replace("_", " ")).opts(
                 marker=marker, size=11, fill_alpha=0.0, line_color="black", line_width=2, color="black"))
-    for run in sweeps:
+    items = list(sweeps.items()) if isinstance(sweeps, Mapping) else [(None, r) for r in sweeps]
+    for key, run in items:
         rx, _ = branch_x(run, x, speed_unit)
         ry = branch_values(run, var, mesh, scale)
-        down = run.attrs.get("direction") == "down"
-        parts.append(hv.Scatter((rx, ry), kx, ky, group="Sweep", label=_sweep_label(run)).opts(
-            marker="inverted_triangle" if down else "triangle", size=9,
-            color=_COLOURS[1] if down else _COLOURS[2]))
+        d = _direction(run, key)
+        parts.append(hv.Scatter((rx, ry), kx, ky, group="Sweep",
+                                label=f"gf.run hbm run-{d}" if d else "gf.run hbm").opts(
+            marker="inverted_triangle" if d == "down" else "triangle", size=9 if d == "down" else 11,
+            color=_COLOURS[1] if d == "down" else _COLOURS[2]))
     opts: dict[str, Any] = dict(legend_position="top_left", show_grid=True, responsive=True, min_height=380,
                                 title=f"nonlinear branch: {var} along the continuation ({ds.sizes.get('point', 0)} "
                                       "points; solid stable, dashed unstable)")

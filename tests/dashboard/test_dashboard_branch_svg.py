@@ -67,6 +67,8 @@ def test_branch_plot_points_and_flags_equal_the_dataset() -> None:
     sweeps = _curves(ov, "Sweep")
     assert [s.label for s in sweeps] == ["gf.run hbm run-up", "gf.run hbm run-down"]
     assert [s.opts.get("style").kwargs["marker"] for s in sweeps] == ["triangle", "inverted_triangle"]
+    by_key = _curves(branch_plot(ds, sweeps={"up": up.assign_attrs(direction=None), "down": up}), "Sweep")
+    assert [s.label for s in by_key] == ["gf.run hbm run-up", "gf.run hbm run-down"]
     np.testing.assert_allclose(sweeps[1].dimension_values(1), [1.1, 2.8])
     sep = _curves(ov, "Separation")[0]
     np.testing.assert_allclose(sep.dimension_values(1), ds.separation_fraction.values[:, 0])
@@ -205,6 +207,9 @@ def test_nonlinear_tab_through_the_dashboard() -> None:
         near = np.abs(br.speed.values - 325.0) < 1.5
         assert np.min(np.abs(br.sf_te.values[near & stab, 0] - v)) < 0.02 * v
     ov = nl.plot()
+    sw = [el for el in ov if el.group == "Sweep"]
+    assert [el.label for el in sw] == ["gf.run hbm run-up", "gf.run hbm run-down"]
+    np.testing.assert_allclose(sw[1].dimension_values(1), d * 1e6, rtol=1e-15)
     pts = np.concatenate([np.column_stack([c.dimension_values(0), c.dimension_values(1)])
                           for c in ov if c.group in ("Stable", "Unstable")])
     want = np.column_stack([br.speed.values, br.sf_te.values[:, 0] * 1e6])
