@@ -198,7 +198,7 @@ class Views(ExplorerState):
                          pn.pane.Markdown(
                              "TE in µm, forces in N, stiffness in N/µm. Catalog systems are the paper's "
                              "single-stage, type A and type B trains. Edit deviations and run speed sweeps "
-                             "in the **Sweep** tab; every plot's toolbar saves a PNG."),
+                             "in the **Sweep** tab; every plot's toolbar saves a PNG, the box below an SVG."),
                          self.svg_select, self.svg_download,
                          sizing_mode="stretch_width")
 
