@@ -36,7 +36,7 @@ def branch_solvers() -> list[str]:
                 out.append(name)
         except Exception:  # a broken plugin is not offered
             continue
-    return out or ["hbm"]
+    return out
 
 
 def branch_job(model: Any, start: float, stop: float, n_sweep: int, solver: str,
@@ -80,7 +80,7 @@ class BranchState(param.Parameterized):
         self.explorer = explorer
         names = branch_solvers()
         self.param.solver.objects = names
-        self.solver = names[0]
+        self.solver = names[0] if names else None
         self._future: Any = None
         explorer.param.watch(lambda _e: self.reset(), "model")
         self.reset()
@@ -100,6 +100,8 @@ class BranchState(param.Parameterized):
 
     def check(self) -> str:
         """'' when the inputs are valid, else the message the tab shows."""
+        if self.solver is None:
+            return "Nonlinear branch: no installed solver has a continuation hook (follow_branch)"
         m = self.explorer.model
         if m is None or not m.spec.meshes:
             return "Nonlinear branch: this model has no FE gear mesh (planetary sets: see the Model tab)"
@@ -231,7 +233,7 @@ class BranchState(param.Parameterized):
             pn.pane.Markdown(self.param.status, css_classes=["gf-branch-status"]),
             pn.pane.Markdown("Harmonic balance through contact loss, pseudo-arclength continuation in speed "
                              "(`gf.continuation`); Floquet stability: **solid stable, dashed unstable**, "
-                             "○ fold, □ period doubling; ▲ / ▼ `gf.run(solver='hbm')` run-up / run-down (they "
+                             "○ fold, □ period doubling; ▲ / ▼ `gf.run` with that solver, run-up / run-down (they "
                              "differ where two stable orbits coexist); dotted grey: separated fraction of the "
                              "period (right axis). Modes and damping are those of the Sweep tab."),
             width=380)
