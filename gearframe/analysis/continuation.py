@@ -2,8 +2,9 @@
 
 The problem is built once with its cells (the unilateral law of
 :class:`~gearframe.solvers.ContactModel`); the only speed dependence is the
-time scale (Ω = speed / base-period revolutions) and the inertial forces
-∝ speed². The solver (``hbm``) traces the branch by pseudo-arclength, so it
+time scale (Ω = speed / base-period revolutions), the inertial forces
+∝ speed² and, with ``[operation] gyroscopic`` on, the velocity matrix
+C + speed Φᵀ[G]Φ (so ∂R/∂Ω carries the gyroscopic term too). The solver (``hbm``) traces the branch by pseudo-arclength, so it
 may fold back: the dataset runs along ``point`` with ``speed(point)``.
 """
 
@@ -77,7 +78,9 @@ def continuation(model, speed=None, solver: str | None = None, **opts: Any) -> x
     b = reduced_system(model, **{**build, "contact": True})
     revs = b.period_revs  # b.problem is at 1 rad/s; Ω = 2π/T = speed / revs
     force2 = None if b.inertial_force is None else b.inertial_force * revs**2  # per Ω²
-    branch = slv.follow_branch(b.problem, (ends[0] / revs, ends[1] / revs), force2=force2, **solver_opts)
+    # gyroscopic velocity matrix: C + speed Φᵀ G Φ = C + Ω (revs Φᵀ G Φ), as ReducedSystem.at_speed
+    extra = {} if b.gyroscopic is None else {"damping1": b.gyroscopic * revs}
+    branch = slv.follow_branch(b.problem, (ends[0] / revs, ends[1] / revs), force2=force2, **extra, **solver_opts)
     speeds = branch["omega"] * revs
     sols = branch["solutions"]
     if not sols:

@@ -69,6 +69,8 @@ class HarmonicBalance(PeriodicSolver):
         "direction": Param(None, "given", "solve_batch / gf.run: follow the speeds in the given order, or sorted 'up' (run-up) or 'down' (run-down)", kind="str", choices=("given", "up", "down")),
         "max_unknowns": Param(None, 400000, "largest number of harmonic unknowns (2H+1)·n", kind="int", minimum=1),
         "linear_solver": Param(None, "auto", "Newton's linear solves: 'dense' (LU), 'krylov' (GMRES, matrix-free, block-diagonal preconditioner) or 'auto' (dense up to dense_max_unknowns)", kind="str", choices=("auto", "dense", "krylov")),
+        "preconditioner": Param(None, "banded", "Krylov preconditioner: 'banded' (each harmonic coupled with its neighbours ±k mesh orders apart, per mesh family, from the current tangent) or 'mean' (block-diagonal, mean tangent)", kind="str", choices=("banded", "mean")),
+        "preconditioner_bands": Param(None, 2, "'banded': mesh orders k coupled on each side (0: block-diagonal)", kind="int", minimum=0),
         "dense_max_unknowns": Param(None, DENSE_MAX, "'auto': the dense LU up to this many unknowns, Krylov above (benchmarks/bench_hbm_krylov.py)", kind="int", minimum=1),
         "fallback": Param(None, True, "if Newton fails from the full-contact orbit, reach the speed by continuation from a lower one (run-up)", kind="bool"),
         "smoothing": Param(None, True, "if Newton fails from the full-contact orbit, try the smoothing homotopy (k ε ln(1+e^{Δ/ε}), ε → 0) before the run-up continuation", kind="bool"),
@@ -85,7 +87,8 @@ class HarmonicBalance(PeriodicSolver):
     def _system(self, p: ParametricProblem, o: dict[str, Any], force2: np.ndarray | None = None) -> HBSystem:
         H = harmonics_for(p, o["n_f"], o["harmonics"])
         check_size(p, H, o)
-        return HBSystem(p, H, use_contact=bool(o["contact"]), force2=force2, linear_solver=linear_solver(p, H, o))
+        return HBSystem(p, H, use_contact=bool(o["contact"]), force2=force2, linear_solver=linear_solver(p, H, o),
+                        preconditioner=str(o["preconditioner"]), bands=int(o["preconditioner_bands"]))
 
     def _solve(self, problem: ParametricProblem, **o: Any) -> Solution:
         p = check_problem(problem)
@@ -164,10 +167,12 @@ class HarmonicBalance(PeriodicSolver):
         return branch_dataset(sys, branch, o)
 
     def follow_branch(self, problem: ParametricProblem, frequency_range: tuple[float, float],
-                      force2: np.ndarray | None = None, **options: Any) -> dict[str, Any]:
+                      force2: np.ndarray | None = None, damping1: np.ndarray | None = None,
+                      **options: Any) -> dict[str, Any]:
         """The branch hook of ``gf.continuation``: orbits from Ω_a to Ω_b [rad/s] (Ω = 2π/T).
 
-        The problem's force is f + Ω² ``force2`` (inertial terms; None: f). Returns
+        The problem's force is f + Ω² ``force2`` (inertial terms; None: f), its velocity matrix
+        C + Ω ``damping1`` (gyroscopic, eq. G2; None: C), so ∂R/∂Ω carries both. Returns
         ``omega`` (P,), ``solutions`` (P Solutions), ``bifurcation`` (P str), ``status``,
         ``dlambda_ds`` and the validated ``options``.
         """
@@ -175,6 +180,12 @@ class HarmonicBalance(PeriodicSolver):
         o = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")
         Wa, Wb = (float(v) for v in frequency_range)
         sys = self._system(p, o, force2)
+        if damping1 is not None:
+            C1 = np.asarray(damping1, dtype=float)
+            if C1.shape != (p.n_dof, p.n_dof) or not np.all(np.isfinite(C1)):
+                raise InputError(f"damping1 must be a finite {p.n_dof} × {p.n_dof} matrix, got shape {C1.shape}",
+                                 "damping1")
+            sys.damping1 = C1
         return {**follow(sys, Wa, Wb, o), "options": o}
 
 

@@ -25,6 +25,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from .hbm_precond import MeshBandedPreconditioner, mesh_orders
+
 #: GMRES restart length and the largest number of restarts of one solve
 RESTART, MAX_RESTARTS = 60, 40
 
@@ -39,11 +41,16 @@ class KrylovJacobian:
         self.sys, self.Kt, self.Om = sys, Kt, Om
         b, L = sys.basis, sys.law
         self.Q, self.n = b.Q, sys.n
-        Kbar = L.K0 + Kt.mean(axis=0)
-        h = np.arange(b.H + 1)[:, None, None] * Om
-        blocks = Kbar[None] - h**2 * L.M[None] + 1j * h * L.C[None]  # (H+1, n, n)
-        self._inv = np.linalg.inv(blocks)
         self.size = sys.size
+        self.C = sys.damping(Om) if hasattr(sys, "damping") else L.C  # C(Ω) (gyroscopic part included)
+        self.banded = None
+        if getattr(sys, "preconditioner", "mean") == "banded":  # mesh-order bands (hbm_precond.py)
+            self.banded = MeshBandedPreconditioner(Kt, L.K0, self.C, L.M, Om, b.H, mesh_orders(sys.problem, b.H),
+                                                   int(getattr(sys, "bands", 2)), self.matvec)
+        else:
+            Kbar = L.K0 + Kt.mean(axis=0)
+            h = np.arange(b.H + 1)[:, None, None] * Om
+            self._inv = np.linalg.inv(Kbar[None] - h**2 * L.M[None] + 1j * h * self.C[None])  # (H+1, n, n)
         self.operator = spla.LinearOperator((self.size, self.size), matvec=self.matvec, dtype=float)
         self.preconditioner = spla.LinearOperator((self.size, self.size), matvec=self.precondition, dtype=float)
 
@@ -53,10 +60,12 @@ class KrylovJacobian:
         V = np.asarray(v, dtype=float).reshape(self.Q, self.n)
         x = b.to_time(V)  # (n, N)
         y = np.matmul(self.Kt, x.T[:, :, None])[..., 0].T  # K_t(t_j) x_j, (n, N)
-        return (b.apply_dynamic(L.K0, L.C, L.M, self.Om, V) + b.to_freq(y)).ravel()
+        return (b.apply_dynamic(L.K0, self.C, L.M, self.Om, V) + b.to_freq(y)).ravel()
 
     def precondition(self, r: np.ndarray) -> np.ndarray:
-        """The block-diagonal (mean-tangent) inverse applied to r."""
+        """The block-diagonal (mean-tangent) inverse applied to r, or the mesh-order banded one."""
+        if self.banded is not None:
+            return self.banded(r)
         b = self.sys.basis
         R = np.asarray(r, dtype=float).reshape(self.Q, self.n)
         z = np.empty((b.H + 1, self.n), dtype=complex)

@@ -29,8 +29,13 @@ class HBSystem:
     H: int
     use_contact: bool = True
     force2: np.ndarray | None = None  # (n, N) force per (rad/s)² of Ω (inertial terms), or None
+    #: (n, n) velocity matrix per rad/s of Ω (gyroscopic): C(Ω) = C + Ω C_1 (eq. G2), or None
+    damping1: np.ndarray | None = None
     #: linear solves of Newton: "dense" (LU of the assembled Jacobian) or "krylov" (GMRES, matrix-free)
     linear_solver: str = "dense"
+    #: Krylov preconditioner: "mean" (block-diagonal, mean tangent) or "banded" (mesh-order bands, hbm_precond)
+    preconditioner: str = "mean"
+    bands: int = 2  # "banded": tangent coefficients ĉ_{kg}, |k| ≤ bands, per mesh order g
     law: ForceLaw = field(init=False)
     basis: Basis = field(init=False)
 
@@ -54,6 +59,10 @@ class HBSystem:
     def forcing(self, Om: float) -> np.ndarray:
         return self._F0 if self._F2 is None else self._F0 + Om**2 * self._F2
 
+    def damping(self, Om: float) -> np.ndarray:
+        """C(Ω) = C + Ω C_1 (the problem's damping when ``damping1`` is None)."""
+        return self.law.C if self.damping1 is None else self.law.C + Om * self.damping1
+
     def force_scale(self, Om: float) -> float:
         return float(max(np.linalg.norm(self.forcing(Om)), 1e-300))
 
@@ -63,19 +72,20 @@ class HBSystem:
         x = self.basis.to_time(Xq)
         F, Kt = self.law.evaluate(x, eps)
         L = self.law
-        LX = self.basis.apply_dynamic(L.K0, L.C, L.M, Om, Xq)
+        LX = self.basis.apply_dynamic(L.K0, self.damping(Om), L.M, Om, Xq)
         R = (LX + self.basis.to_freq(F) - self.forcing(Om)).ravel()
         return R, Kt
 
     def jacobian(self, Kt: np.ndarray, Om: float) -> np.ndarray:
         J = self.basis.tangent_matrix(Kt)
-        self.basis.add_dynamic(J, self.law.K0, self.law.C, self.law.M, Om)
+        self.basis.add_dynamic(J, self.law.K0, self.damping(Om), self.law.M, Om)
         return J.reshape(self.size, self.size)
 
     def d_omega(self, X: np.ndarray, Om: float) -> np.ndarray:
-        """∂R/∂Ω (Q·n,)."""
+        """∂R/∂Ω (Q·n,); with C(Ω) = C + Ω C_1, ∂(hΩ C(Ω))/∂Ω = h (C + 2Ω C_1)."""
         L = self.law
-        out = self.basis.apply_dynamic_derivative(L.C, L.M, Om, X.reshape(self.basis.Q, self.n)).ravel()
+        Cd = L.C if self.damping1 is None else L.C + 2 * Om * self.damping1
+        out = self.basis.apply_dynamic_derivative(Cd, L.M, Om, X.reshape(self.basis.Q, self.n)).ravel()
         if self._F2 is not None:
             out -= 2 * Om * self._F2.ravel()
         return out
@@ -157,7 +167,7 @@ class HBSystem:
 
     def floquet(self, Kt: np.ndarray, Om: float, substeps: int = 1):  # noqa: ANN201
         """Floquet multipliers of the system linearised on the orbit (active pattern per sample)."""
-        return floquet_samples(self.law.M, self.law.C, self.law.K0[None] + Kt, 2 * np.pi / Om, substeps)
+        return floquet_samples(self.law.M, self.damping(Om), self.law.K0[None] + Kt, 2 * np.pi / Om, substeps)
 
     def truncation(self, X: np.ndarray, Om: float, Kt: np.ndarray) -> dict[str, float]:
         """Residual of the orbit on harmonics H+1..2H (capped at (N−1)/2) and the response change it implies.
@@ -177,7 +187,7 @@ class HBSystem:
         R2 = b2.to_freq(F - f)  # (Q2, n): the linear part has no component above H
         hi = b2.harmonic_of_row() > H
         res = float(np.linalg.norm(R2[hi]) / self.force_scale(Om))
-        K0, C, M = self.law.K0 + Kt.mean(axis=0), self.law.C, self.law.M
+        K0, C, M = self.law.K0 + Kt.mean(axis=0), self.damping(Om), self.law.M
         idx = np.nonzero(hi)[0]
         corr = []
         for h in range(H + 1, H2 + 1):  # one 2n × 2n block per harmonic (Λ_t is block diagonal)
