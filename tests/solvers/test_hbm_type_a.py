@@ -43,3 +43,9 @@ def test_type_a_1pct_krylov_against_contact_newmark() -> None:
     assert abs(sf[1] / nm[1] - 1) < 0.02 and abs(sf[1] / nm4[1] - 1) < 0.01
     assert abs(sf[0] / nm4[0] - 1) < 0.025
     assert abs(sf[0] - nm4[0]) < abs(sf[0] - nm[0])  # the finer Newmark is the closer
+    # Newmark extrapolated to Δt → 0 (Richardson on substeps 2, 4, 8: observed order ≈ 2 on mesh 1,
+    # benchmarks/reference/type_a_1pct_richardson.py): the 2 % on both meshes
+    rich = ref["newmark_richardson"]
+    assert 1.5 < rich["observed_order"][0] < 2.5
+    nm0 = np.array(rich["sf_te_m"])
+    assert abs(sf[0] / nm0[0] - 1) < 0.02 and abs(sf[1] / nm0[1] - 1) < 0.01
