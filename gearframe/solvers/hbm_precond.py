@@ -14,7 +14,8 @@ class h ≡ r (mod g):
 
     P_g = D + Σ_{|k|≤bands} ĉ_{kg} S^{kg}   (S the shift in harmonic index),
 
-each factorised by banded LU (LAPACK zgbtrf, half-bandwidth (bands+1)·n − 1):
+each factorised by banded LU (LAPACK zgbtrf, half-bandwidth (bands+1)·n − 1; class −r is
+the complex conjugate of class r, so only r = 0 … ⌊g/2⌋ are factorised):
 O(H n³ bands²) to build, O(H n² bands) to apply. With several mesh families
 (orders g_1, g_2, …) the preconditioner is the multiplicative sweep
 
@@ -47,7 +48,8 @@ class BandedClasses:
         self.classes: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         a, b = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
         every = np.arange(-H, H + 1)
-        for r in range(min(g, 2 * H + 1)):
+        # class −r is the conjugate of class r (K_t, K_0, C, M real): solve r = 0 … ⌊g/2⌋ only
+        for r in range(min(g // 2, H) + 1):
             h = every[every % g == r]  # the residue class h ≡ r (mod g), ascending
             m = h.size
             ab = np.zeros((2 * self.kl + self.ku + 1, m * n), dtype=complex)
@@ -73,8 +75,10 @@ class BandedClasses:
         for h, lu, piv in self.classes:
             rhs = np.where((h >= 0)[:, None], rho[np.abs(h)], np.conj(rho[np.abs(h)])).reshape(-1, 1)
             x, info = lapack.zgbtrs(lu, self.kl, self.ku, rhs, piv)
+            x = x.reshape(-1, n)
             pos = h >= 0
-            z[h[pos]] = x.reshape(-1, n)[pos]
+            z[h[pos]] = x[pos]
+            z[-h[~pos]] = np.conj(x[~pos])  # z_{|h|} of the conjugate class −r
         return z
 
 
