@@ -69,7 +69,7 @@ class HarmonicBalance(PeriodicSolver):
         "direction": Param(None, "given", "solve_batch / gf.run: follow the speeds in the given order, or sorted 'up' (run-up) or 'down' (run-down)", kind="str", choices=("given", "up", "down")),
         "max_unknowns": Param(None, 400000, "largest number of harmonic unknowns (2H+1)·n", kind="int", minimum=1),
         "linear_solver": Param(None, "auto", "Newton's linear solves: 'dense' (LU), 'krylov' (GMRES, matrix-free, block-diagonal preconditioner) or 'auto' (dense up to dense_max_unknowns)", kind="str", choices=("auto", "dense", "krylov")),
-        "preconditioner": Param(None, "banded", "Krylov preconditioner: 'banded' (each harmonic coupled with its neighbours ±k mesh orders apart, per mesh family, from the current tangent) or 'mean' (block-diagonal, mean tangent)", kind="str", choices=("banded", "mean")),
+        "preconditioner": Param(None, "mean", "Krylov preconditioner: 'mean' (block-diagonal, mean tangent) or 'banded' (each harmonic coupled with its neighbours ±k mesh orders apart, per mesh family, from the current tangent: fewer GMRES iterations, costlier steps; docs/benchmarks.md #14)", kind="str", choices=("mean", "banded")),
         "preconditioner_bands": Param(None, 2, "'banded': mesh orders k coupled on each side (0: block-diagonal)", kind="int", minimum=0),
         "dense_max_unknowns": Param(None, DENSE_MAX, "'auto': the dense LU up to this many unknowns, Krylov above (benchmarks/bench_hbm_krylov.py)", kind="int", minimum=1),
         "fallback": Param(None, True, "if Newton fails from the full-contact orbit, reach the speed by continuation from a lower one (run-up)", kind="bool"),

@@ -16,7 +16,7 @@ one n × n complex block per harmonic h (the (a_h, b_h) rows of Λ with K_0 + K�
 
 exact when the tangent does not vary in time (full contact with constant stiffness), and
 cheap: H + 1 inverses of n × n, O(Q n²) per application. With ``sys.preconditioner ==
-"banded"`` (the ``hbm`` default) the mesh-order banded preconditioner of :mod:`.hbm_precond`
+"banded"`` (``hbm`` option ``preconditioner``) the mesh-order banded preconditioner of :mod:`.hbm_precond`
 is used instead: it keeps the tangent's coefficients ĉ_{kg} one and two mesh orders g away.
 The velocity matrix is C(Ω) = C + Ω C_1 (``sys.damping(Ω)``, gyroscopic).
 """
