@@ -10,6 +10,7 @@ results merged into ``type_a_1pct_300.json`` beside this script.
 
 from __future__ import annotations
 
+import copy
 import json
 import resource
 import sys
@@ -23,11 +24,16 @@ import gearframe as gf
 from gearframe.analysis.reduction import reduced_system
 from gearframe.analysis.run import results_dataset
 
-sys.path.insert(0, str(Path(__file__).parent))
-from type_a_1pct import model  # noqa: E402
-
 OUT = Path(__file__).with_name("type_a_1pct_300.json")
 SPEED = 300.0
+
+
+def model() -> gf.Model:
+    """As type_a_1pct.py: 15 N·m, gyroscopic off (the committed references were made without)."""
+    raw = copy.deepcopy(gf.load("type_a_spur_long_relief").raw)
+    raw["operation"]["torque"] = "15 N*m"
+    raw["operation"]["gyroscopic"] = False
+    return gf.load(raw)
 
 
 def merge(key: str, value: dict) -> None:
