@@ -7,7 +7,7 @@ in the same run (ratios only: the machine is shared).
 - type A spur, long relief, 1 % torque (15 N·m), 300 rad/s, H = 80 (4025 unknowns) and, without
   ``--quick``, the default H = 630 (31 525 unknowns), where 'mean' stalls (issue #14).
 
-    python benchmarks/bench_hbm_precond.py [--quick] [--skip-mean-full]
+    python benchmarks/bench_hbm_precond.py [--quick] [--skip-mean-full] [--only-type-a-80]
 """
 
 from __future__ import annotations
@@ -43,10 +43,13 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="the two smaller cases only")
     ap.add_argument("--skip-mean-full", action="store_true", help="type A H = 630: the banded run only")
+    ap.add_argument("--only-type-a-80", action="store_true", help="type A at H = 80 only")
     a = ap.parse_args()
     warnings.simplefilter("ignore")
     cases = [("single_stage_spur_long_relief", "75 N*m", 455.0, 31), ("type_a_spur_long_relief", "15 N*m", 300.0, 80)]
-    if not a.quick:
+    if a.only_type_a_80:
+        cases = cases[1:]
+    elif not a.quick:
         cases.append(("type_a_spur_long_relief", "15 N*m", 300.0, 0))
     print("| case | unknowns | preconditioner | converged | Newton its | GMRES its | time [s] | mean / banded time | separated (per mesh) | max diff / peak |")
     print("|---|---|---|---|---|---|---|---|---|---|")
