@@ -55,9 +55,9 @@ class Shaft(Strict):
     lengths: list[PositiveLength] = Field(min_length=1)
     outer_diameters: list[PositiveLength] | PositiveLength
     inner_diameters: list[Length] | Length = 0.0
-    #: Timoshenko elements per segment, or "auto": the element-length rule of
-    #: gearframe.system.refinement (converged modes below 6 kHz)
-    elements_per_segment: Annotated[int, Field(ge=1, le=100)] | Literal["auto"] = 1
+    #: Timoshenko elements per segment, or "auto" (the default since issue 13): the
+    #: element-length rule of gearframe.system.refinement (converged modes below 6 kHz)
+    elements_per_segment: Annotated[int, Field(ge=1, le=100)] | Literal["auto"] = "auto"
 
     @field_validator("lengths", mode="before")
     @classmethod

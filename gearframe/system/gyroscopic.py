@@ -36,6 +36,7 @@ from ..elements.shaft import (
     hutchinson_shear_coefficient,
     section_properties,
 )
+from .refinement import segment_elements
 
 __all__ = ["disk_gyroscopic_matrix", "shaft_gyroscopic_matrix", "system_gyroscopic_matrix"]
 
@@ -103,7 +104,7 @@ def _assemble(system) -> np.ndarray:
             continue
         mat = spec.materials[s.material]
         nodes = _fe_nodes(system, s.name)
-        seg = [k for k in range(len(s.lengths)) for _ in range(s.elements_per_segment)]
+        seg = [k for k, ne in enumerate(segment_elements(s, mat)) for _ in range(ne)]
         for e, ((la, za), (lb, zb)) in enumerate(zip(nodes[:-1], nodes[1:])):
             k = seg[e]
             Ge = shaft_gyroscopic_matrix(zb - za, s.outer_diameters[k], s.inner_diameters[k],

@@ -82,7 +82,8 @@ def _rotor(bearing_rows: list[dict], zeta: float = 0.0) -> dict:
         "schema": "gearframe/1", "name": "journal-rotor",
         "materials": {"steel": {"density": "7800 kg/m^3", "young_modulus": "210 GPa"}},
         "shafts": [{"name": "rotor", "material": "steel", "lengths": ["0.3 m", "0.3 m"],
-                    "outer_diameters": "50 mm"}],
+                    "outer_diameters": "50 mm",
+                    "elements_per_segment": 1}],  # one element: the bearing term is visible on the diagonal
         "disks": [{"shaft": "rotor", "node": 1, "mass": "50 kg", "polar_inertia": "0.5 kg*m^2",
                    "diametral_inertia": "0.25 kg*m^2"}],
         "bearings": [{"shaft": "rotor", "node": 0, "radial_stiffness": "0 N/m", "kzz": "1e8 N/m"}],

@@ -188,7 +188,9 @@ def test_type_b_54dof_variant_matches_the_papers_dof_count():
     from gearframe.system.assemble import assemble
 
     lumped, coupled = gf.load("type_b_spur_54dof"), gf.load("type_b_spur")
-    assert assemble(lumped).n == 54 and assemble(coupled).n == 56
+    one = coupled.replace({f"shafts[{i}].elements_per_segment": 1 for i in range(3)})
+    assert assemble(lumped).n == 54 and assemble(one).n == 56  # the variant keeps one element per segment
+    assert assemble(coupled).n > 56  # the catalog file has the converged shafts of the default
     assert not lumped.raw.get("couplings")
     assert sum(float(d["polar_inertia"].split()[0]) for d in lumped.raw["disks"]) == 12.0
     # same gears and meshes: the same mesh figures

@@ -26,6 +26,11 @@ def spur_with_disk(gyroscopic: bool = True) -> gf.Model:
     raw.setdefault("disks", []).append({"shaft": "input", "node": 0, "mass": "30 kg",
                                         "diametral_inertia": "1.5 kg*m^2", "polar_inertia": "3 kg*m^2"})
     raw["operation"]["gyroscopic"] = gyroscopic
+    # one element per segment (the default before issue 13): the 25 modes selected by mesh strain
+    # energy then hold both planes of the disk's tilt pair; with converged shafts the partner mode
+    # without mesh energy is not selected and Φᵀ G Φ is ~1e-11 of this (reported in issue 13)
+    for s in raw["shafts"]:
+        s["elements_per_segment"] = 1
     return gf.load(raw)
 
 

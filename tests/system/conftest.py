@@ -18,6 +18,19 @@ def raw_model():
     return get
 
 
+def stiff_shafts(names: tuple[str, ...]) -> tuple[list[dict], list[dict]]:
+    """Very stiff 1 mm shafts (Ø100 mm steel) held at both nodes by very stiff bearings:
+    the shafts and bearings of the rigid-body torsional test trains."""
+    stiff = "1e13 N/m"
+    shafts, bearings = [], []
+    for name in names:
+        shafts.append({"name": name, "material": "steel", "lengths": ["1 mm"], "outer_diameters": "100 mm"})
+        for node in (0, 1):
+            bearings.append({"shaft": name, "node": node, "radial_stiffness": stiff, "kzz": stiff,
+                             "ktilt": "1e12 N*m/rad"})
+    return shafts, bearings
+
+
 def two_gear_torsional(k_mesh: float = 1e8, J1: float = 0.01, J2: float = 0.05,
                        rb1: float = 0.05, rb2: float = 0.1) -> dict:
     """Two rigid gears on very stiff short shafts and bearings, a constant mesh stiffness.
@@ -25,13 +38,7 @@ def two_gear_torsional(k_mesh: float = 1e8, J1: float = 0.01, J2: float = 0.05,
     Known only by their base circles (no flank geometry), so the constant stiffness model
     applies and the torsional mode has the closed form ω² = k (Rb1²/J1 + Rb2²/J2).
     """
-    stiff = "1e13 N/m"
-    shafts, bearings = [], []
-    for name in ("a", "b"):
-        shafts.append({"name": name, "material": "steel", "lengths": ["1 mm"], "outer_diameters": "100 mm"})
-        for node in (0, 1):
-            bearings.append({"shaft": name, "node": node, "radial_stiffness": stiff, "kzz": stiff,
-                             "ktilt": "1e12 N*m/rad"})
+    shafts, bearings = stiff_shafts(("a", "b"))
     return {
         "schema": "gearframe/1",
         "name": "two-gear-torsional",

@@ -22,6 +22,8 @@ import pytest
 
 import gearframe as gf
 
+from .conftest import stiff_shafts, two_gear_torsional
+
 K1, K2 = 1e8, 1.5e8
 J1, J2, J3 = 0.01, 0.04, 0.08
 RB1, RB2, RB2P, RB3 = 0.05, 0.1, 0.06, 0.12
@@ -36,13 +38,7 @@ def _gear(name, shaft, node, rb, J, teeth):
 
 
 def three_body_train() -> dict:
-    stiff = "1e13 N/m"
-    shafts, bearings = [], []
-    for name in ("a", "b", "c"):
-        shafts.append({"name": name, "material": "steel", "lengths": ["1 mm"], "outer_diameters": "100 mm"})
-        for node in (0, 1):
-            bearings.append({"shaft": name, "node": node, "radial_stiffness": stiff, "kzz": stiff,
-                             "ktilt": "1e12 N*m/rad"})
+    shafts, bearings = stiff_shafts(("a", "b", "c"))
     return {
         "schema": "gearframe/1",
         "name": "three-body-train",
@@ -127,8 +123,6 @@ def test_kinematic_inertia_options_against_closed_forms(ratio):
 
 def test_single_stage_train_equals_stage():
     """With one mesh the driven shaft is all that is downstream: "train" and "stage" coincide."""
-    from .conftest import two_gear_torsional
-
     raw = two_gear_torsional()
     raw["meshes"][0]["deviations"] = [{"model": "eccentricity", "member": "pinion", "magnitude": "20 um",
                                        "angle": "0 deg"}]

@@ -59,10 +59,12 @@ def test_auto_tooth_modes_converged_on_type_a():
 
 def test_auto_in_a_model_file_and_bad_values():
     raw = gf.load("single_stage_spur").raw
+    one = {**raw, "shafts": [{**s, "elements_per_segment": 1} for s in raw["shafts"]]}
     raw = {**raw, "shafts": [{**s, "elements_per_segment": "auto"} for s in raw["shafts"]]}
     from gearframe.system.assemble import assemble
 
-    assert assemble(gf.load(raw)).n > assemble(gf.load("single_stage_spur")).n
+    assert assemble(gf.load(raw)).n > assemble(gf.load(one)).n
+    assert assemble(gf.load(raw)).n == assemble(gf.load("single_stage_spur")).n  # "auto" is the default
     bad = {**raw, "shafts": [{**raw["shafts"][0], "elements_per_segment": "many"}, *raw["shafts"][1:]]}
     with pytest.raises(gf.InputError) as e:
         gf.load(bad)
