@@ -357,6 +357,25 @@ def tables() -> dict:
     return out
 
 
+def shaft_mesh_shift() -> dict:
+    """Issue 13: each catalog file's major tooth modes, one element per segment vs the default
+    converged shafts (``elements_per_segment = "auto"``) and 16 elements per segment."""
+    from gearframe.analysis.convergence import shaft_convergence
+
+    out = {}
+    for path in sorted((Path(__file__).resolve().parents[1] / "catalog").glob("*.toml")):
+        if path.stem == "type_b_spur_54dof":  # keeps the paper's one element per segment on purpose
+            continue
+        ds = shaft_convergence(path.stem, levels=(1, "auto", 16))
+        out[path.stem] = {
+            str(mesh): {lv: round(float(ds.tooth_mode_frequency.sel(level=lv, mesh=mesh)), 1)
+                        for lv in ("1", "auto", "16")}
+            for mesh in ds.mesh.values
+        }
+        out[path.stem]["max_change_below_6kHz_auto"] = float(ds.max_change_below_fmax.sel(level="auto"))
+    return out
+
+
 FIGURES = {
     "ritz": fig_ritz,
     "ism-newmark": fig_ism_newmark,
@@ -368,6 +387,7 @@ FIGURES = {
     "relief": fig_relief,
     "pitch-spectrum": fig_pitch_spectrum,
     "tables": tables,
+    "shafts": shaft_mesh_shift,
 }
 
 

@@ -29,6 +29,8 @@ def model() -> gf.Model:
     raw = copy.deepcopy(gf.load("type_a_spur_long_relief").raw)
     raw["operation"]["torque"] = "15 N*m"  # 1 % of 1500 N·m
     raw["operation"]["gyroscopic"] = False  # the committed numbers were made before gyroscopics (#18)
+    for s in raw["shafts"]:  # and with one element per segment, the default before issue 13
+        s["elements_per_segment"] = 1
     return gf.load(raw)
 
 

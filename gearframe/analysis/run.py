@@ -12,6 +12,7 @@ from ..model import load
 from ..results.descriptions import describe
 from ..results.postprocess import total_te
 from ..units import to_si_array, unit_attrs
+from .approach import weighted_approach
 from .options import BUILD_OPTIONS, split_options
 
 #: old name of :data:`~gearframe.analysis.options.BUILD_OPTIONS`
@@ -136,6 +137,8 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     # per speed: the same reduced system, unless speed-dependent bearings change its modes (issue #18)
     per = [b.for_speed(float(v)) for v in speeds]
     dte = np.stack([r.dte_offset[:, None] + r.dte_vectors @ d for r, d in zip(per, delta)])
+    te_app = weighted_approach(per, delta)  # stiffness-weighted approach (issue 13 item 4)
+    sf_app = 2.0 * np.sqrt(np.sum(np.abs(np.fft.rfft(te_app, axis=-1)[..., 1:] / N) ** 2, axis=-1))
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
     orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions
@@ -185,6 +188,11 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "total_contact_loss": (("speed", "mesh"), total, {"long_name": "all cells out of contact"}),
             "te_total": (("speed", "mesh", "angle"), dte - e_star[None],
                          unit_attrs("m", "total TE: mesh deflection minus the kinematic TE e_s(M*) (eq. 1-4)")),
+            "te_approach": (("speed", "mesh", "angle"), te_app,
+                            unit_attrs("m", "stiffness-weighted mesh approach Σ k H V·X / Σ k H (the measure of "
+                                       "te_under_load)")),
+            "sf_te_approach": (("speed", "mesh"), sf_app,
+                               unit_attrs("m", "shape factor of te_approach, eq. 33, mean excluded")),
             "te_under_load": (("mesh", "angle"), te_qs, unit_attrs("m", "quasi-static TE under load")),
             "te_no_load": (("mesh", "angle"), e_star, unit_attrs("m", "kinematic (no-load) TE e_s(M*), eq. 2")),
             "static_mesh_force": (("mesh",), static_force, unit_attrs("N")),

@@ -16,6 +16,8 @@ pytestmark = pytest.mark.filterwarnings("ignore")
 def _light(torque: str = "75 N*m"):
     raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
     raw["operation"]["torque"] = torque  # 5 % of the nominal 1500 N·m
+    for s in raw["shafts"]:  # the one-element shafts the folds below were measured on (before issue 13)
+        s["elements_per_segment"] = 1
     return gf.load(raw)
 
 

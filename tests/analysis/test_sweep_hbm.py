@@ -21,6 +21,8 @@ SPEEDS = [324.0, 345.0]
 def _light():
     raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
     raw["operation"]["torque"] = "75 N*m"
+    for s in raw["shafts"]:  # the one-element shafts the folds were measured on (before issue 13)
+        s["elements_per_segment"] = 1
     return gf.load(raw)
 
 

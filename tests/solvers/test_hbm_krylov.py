@@ -66,6 +66,8 @@ def test_krylov_equals_dense_on_the_softening_oscillator_branch() -> None:
 def _single_stage_5pct():
     raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
     raw["operation"]["torque"] = "75 N*m"  # 5 % of 1500 N·m
+    for s in raw["shafts"]:  # the one-element shafts the fold (330 rad/s) was measured on (before issue 13)
+        s["elements_per_segment"] = 1
     return reduced_system(gf.load(raw), contact=True)
 
 

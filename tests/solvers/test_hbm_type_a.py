@@ -28,6 +28,8 @@ def test_type_a_1pct_krylov_against_contact_newmark() -> None:
     raw = copy.deepcopy(gf.load("type_a_spur_long_relief").raw)
     raw["operation"]["torque"] = ref["torque"]  # 1 % of 1500 N·m, as benchmarks/reference/type_a_1pct.py
     raw["operation"]["gyroscopic"] = False  # as the committed references (made before gyroscopics, #18)
+    for s in raw["shafts"]:  # and with the one-element shafts of their time (before issue 13)
+        s["elements_per_segment"] = 1
     b = reduced_system(gf.load(raw), contact=True)
     s = get("hbm").solve(b.at_speed(100.0), truncation=False)
     assert s.converged and s.info["linear_solver"] == "krylov" and s.info["unknowns"] == 31525
