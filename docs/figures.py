@@ -364,8 +364,8 @@ def shaft_mesh_shift() -> dict:
 
     out = {}
     for path in sorted((Path(__file__).resolve().parents[1] / "catalog").glob("*.toml")):
-        if path.stem == "type_b_spur_54dof":  # keeps the paper's one element per segment on purpose
-            continue
+        if path.stem == "type_b_spur_54dof" or not gf.load(path.stem).raw.get("meshes"):
+            continue  # the 54-dof variant keeps one element per segment; planetary sets: no [[meshes]]
         ds = shaft_convergence(path.stem, levels=(1, "auto", 16))
         out[path.stem] = {
             str(mesh): {lv: round(float(ds.tooth_mode_frequency.sel(level=lv, mesh=mesh)), 1)

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+import gearframe as gf
 from gearframe.cli import main, parse_speeds
 from tests.model.cases import BASE_TEXT, CASES, FILE
 
@@ -157,9 +158,11 @@ def test_plugins_lists_every_builtin(capsys):
 
 
 def test_info(capsys):
+    from gearframe.system.assemble import assemble
+
     assert main(["info", "single_stage_spur"]) == 0
     out = capsys.readouterr().out
-    assert "38 dofs" in out
+    assert f"{assemble(gf.load('single_stage_spur')).n} dofs" in out  # 38 with one element per segment
     assert "mesh  stage1" in out and "pinion -> wheel" in out
     assert "shaft input" in out and "shaft output" in out
 

@@ -109,7 +109,7 @@ def _model(src: str, name: str, shafts: list, disks: list, bearings: list) -> di
         "description": f"imported from the ROSS rotor file {Path(src).name} (gearframe.io.from_ross)",
         "materials": {"ross": {"density": _q(rho, "kg/m^3"), "young_modulus": _q(E, "Pa"), "shear_modulus": _q(G, "Pa")}},
         "shafts": [{"name": "rotor", "material": "ross", "lengths": lengths, "outer_diameters": outer,
-                    "inner_diameters": inner}],
+                    "inner_diameters": inner, "elements_per_segment": 1}],  # ROSS's own elements
         "disks": [], "bearings": [], "elements": [],
         "operation": {"driver": "rotor", "torque": "0 N*m"},
     }

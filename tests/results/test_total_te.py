@@ -40,8 +40,9 @@ def _qs_approach(ds) -> np.ndarray:
 def test_low_speed_total_te_is_the_quasi_static_approach():
     """At 0.01 rad/s te_total → te_under_load − e* of the contact analysis (§3.3).
 
-    Reference: the quasi-static contact solution. sf_te_total within 0.5 % (measured
-    0.05 % / 0.2 % on the two stages); the order-1 line (the pinion's pitch-error wave,
+    Reference: the quasi-static contact solution. sf_te_total within 1 % (measured
+    0.05 % / 0.2 % on the two stages with one-element shafts, 0.58 % on stage 2 with the
+    converged shafts of the default, issue 13); the order-1 line (the pinion's pitch-error wave,
     which sf_te does not see quasi-statically) within 0.5 % of its quasi-static amplitude.
     With the paper's averaged linearisation, whose DTE (V̂_ms·X) tends to te_under_load;
     the default per-cell model is 1.1 % / 0.5 % off in this measure (docs/validation.md §0.2).
@@ -56,7 +57,7 @@ def test_low_speed_total_te_is_the_quasi_static_approach():
     N = ref.shape[-1]
     c = np.fft.rfft(ref, axis=-1) / N * 2
     sf_ref = np.sqrt(np.sum(np.abs(c[:, 1:]) ** 2, axis=-1))
-    np.testing.assert_allclose(ds.sf_te_total.values[0], sf_ref, rtol=5e-3)
+    np.testing.assert_allclose(ds.sf_te_total.values[0], sf_ref, rtol=1e-2)
     np.testing.assert_allclose(cells.sf_te_total.values[0], sf_ref, rtol=0.02)
     o1 = int(np.argmin(np.abs(ds.order.values - 1.0)))
     k1 = int(round(ds.attrs["base_period_revolutions"]))
