@@ -115,7 +115,13 @@ def test_low_damping_contact_loss_departs_from_ism():
     (softening jump, single-sided impacts: not reproducible by ISM, §3.3). Away
     from it (no contact loss in Newmark) the two agree within 5 %.
     """
-    speeds = [300.0, 500.0, 700.0, 750.0, 1000.0, 1300.0]
+    # the speeds around the major critical speed are placed from the modal analysis (ω_c =
+    # 2π f / Z of the mode of largest ρ: 719 rad/s with converged shafts, 749 with one-element
+    # shafts), at the fractions 0.935 and 1.0 of ω_c where the one-element model lost contact
+    md = gf.modal("single_stage_spur")
+    f_c = float(md.natural_frequency[int(md.strain_energy_fraction.isel(mesh=0).argmax())])
+    w_c = 2 * np.pi * f_c / 27
+    speeds = [300.0, 500.0, round(0.935 * w_c), round(w_c), 1000.0, 1300.0]
     a = gf.run("single_stage_spur", speeds, damping=0.05)
     b = gf.run("single_stage_spur", speeds, solver="newmark", damping=0.05)
     loss = b.contact_loss.values[:, 0]
@@ -226,7 +232,11 @@ def test_partial_contact_misaligned():
     name = "single_stage_spur_misaligned"
     ell = float(gf.quasi_static(name).contact_index.values[0])
     assert 0.82 < ell < 0.90
-    speeds = [200.0, 400.0, 600.0]
+    # the third speed at the same fraction 0.84 of the major critical speed ω_c = 2π f / Z as
+    # 600 rad/s was with one-element shafts (ω_c = 690 rad/s converged, 715 before: 580 rad/s)
+    md = gf.modal(name)
+    w_c = 2 * np.pi * float(md.natural_frequency[int(md.strain_energy_fraction.isel(mesh=0).argmax())]) / 27
+    speeds = [200.0, 400.0, round(0.84 * w_c)]
     a = gf.run(name, speeds, linearisation="averaged")  # the paper's model (Figure 18)
     b = gf.run(name, speeds, solver="newmark")
     assert np.abs(_rel(a.sf_te, b.sf_te)).max() < 0.10
