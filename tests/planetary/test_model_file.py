@@ -147,7 +147,8 @@ def test_content_hash_is_unit_independent_and_old_hashes_kept():
     # a model without planetary sets hashes as before issue 15 (value recorded before the table
     # existed, with the one-element shafts that were the default until issue 13)
     one = load("single_stage_spur")
-    one = one.replace({f"shafts[{i}].elements_per_segment": 1 for i in range(len(one.raw["shafts"]))})
+    one = one.replace({"solver.modes": 25,  # and the 25 modes of the file then
+                       **{f"shafts[{i}].elements_per_segment": 1 for i in range(len(one.raw["shafts"]))}})
     assert one.content_hash == "1a9aa76ca0f3e482"
     # the converged-shaft default (issue 13) meshes differently, so it hashes differently
     assert load("single_stage_spur").content_hash != "1a9aa76ca0f3e482"
