@@ -62,11 +62,22 @@ def test_invalid_speeds_give_a_message(spur, count, rng, needle):
         spur.speed_count, spur.speed_range, spur.error = 8, (100.0, 1500.0), ""
 
 
-def test_flagged_speeds_listed_and_marked(spur):
+@pytest.fixture(scope="module")
+def separating():
+    # the long-relief single stage loses contact partially at every speed (the plain spur unit did
+    # near 700 rad/s with one-element shafts; with the converged default it keeps contact, issue 13)
+    a = Explorer(system="single_stage_spur_long_relief", speed_count=4, modes=10)
+    a.speed_range = (300.0, 1200.0)
+    assert a.run(blocking=True) is not None, a.error
+    return a
+
+
+def test_flagged_speeds_listed_and_marked(separating):
     """Defect 7 / features: contact-loss speeds are named in the status and marked on the curves."""
+    spur = separating
     ds = spur.result
     loss = ds.speed.values[ds.contact_loss.values.reshape(ds.speed.size, -1).any(axis=1)]
-    assert loss.size >= 1  # the single stage at 1500 N·m loses contact near its resonance (700 rad/s)
+    assert loss.size >= 1
     assert f"contact loss at {', '.join(f'{s:.0f}' for s in loss)} rad/s" in spur.status
     marks = [el for el in spur.sf_te_plot() if type(el) is hv.Scatter and el.label == "contact loss"]
     assert len(marks) == 1
