@@ -28,15 +28,17 @@ def spur():
 
 @pytest.mark.slow
 def test_type_a_tooth_modes_are_listed():
-    """Defect 4: type A's tooth modes (28: stage 1, 29: stage 2, 38) are in the table; Modes=60 lists 60."""
+    """Defect 4: type A's tooth modes (28: stage 1, 29: stage 2; 40, Table 7's third stage-1 line) are
+    in the table; Modes=60 lists 60. (With the converged shafts of issue 13 the third tooth mode,
+    4861 Hz, ρ1 = 25 %, is mode 40, just past the default 40-mode table; mode 38 with one-element shafts.)"""
     st = ExplorerState(system="type_a_spur")
     tab = st.modal_table()
-    assert len(tab) >= 40 and {28, 29, 38} <= set(tab["mode"])
+    assert len(tab) >= 40 and {28, 29} <= set(tab["mode"])
     assert int(tab.loc[tab["ρ stage1 [%]"].idxmax(), "mode"]) == 28
     assert int(tab.loc[tab["ρ stage2 [%]"].idxmax(), "mode"]) == 29
-    assert tab.loc[38, "ρ stage1 [%]"] > 20
     st.modes = 60
     assert len(st.modal_table()) == 60 and st.param.selected_mode.bounds == (0, 59)
+    assert st.modal_table().loc[40, "ρ stage1 [%]"] > 20
     # critical speed column: Ω = 2π f / z_pinion for the first stage (mesh order = 27 teeth of the input pinion)
     z1 = st.model.spec.gears[0].teeth
     assert tab.loc[28, "critical speed stage1 [rad/s]"] == pytest.approx(
