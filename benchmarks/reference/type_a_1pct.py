@@ -31,6 +31,7 @@ def model() -> gf.Model:
     raw["operation"]["gyroscopic"] = False  # the committed numbers were made before gyroscopics (#18)
     for s in raw["shafts"]:  # and with one element per segment, the default before issue 13
         s["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25  # the catalog's mode count of that time
     return gf.load(raw)
 
 

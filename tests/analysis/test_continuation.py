@@ -18,6 +18,7 @@ def _light(torque: str = "75 N*m"):
     raw["operation"]["torque"] = torque  # 5 % of the nominal 1500 N·m
     for s in raw["shafts"]:  # the one-element shafts the folds below were measured on (before issue 13)
         s["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25  # the catalog's mode count of that time
     return gf.load(raw)
 
 

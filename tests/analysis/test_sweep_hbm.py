@@ -23,6 +23,7 @@ def _light():
     raw["operation"]["torque"] = "75 N*m"
     for s in raw["shafts"]:  # the one-element shafts the folds were measured on (before issue 13)
         s["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25  # the catalog's mode count of that time
     return gf.load(raw)
 
 

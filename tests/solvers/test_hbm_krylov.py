@@ -68,6 +68,7 @@ def _single_stage_5pct():
     raw["operation"]["torque"] = "75 N*m"  # 5 % of 1500 N·m
     for s in raw["shafts"]:  # the one-element shafts the fold (330 rad/s) was measured on (before issue 13)
         s["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25  # the catalog's mode count of that time
     return reduced_system(gf.load(raw), contact=True)
 
 

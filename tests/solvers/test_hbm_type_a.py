@@ -30,6 +30,7 @@ def test_type_a_1pct_krylov_against_contact_newmark() -> None:
     raw["operation"]["gyroscopic"] = False  # as the committed references (made before gyroscopics, #18)
     for s in raw["shafts"]:  # and with the one-element shafts of their time (before issue 13)
         s["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25  # the catalog's mode count of that time
     b = reduced_system(gf.load(raw), contact=True)
     s = get("hbm").solve(b.at_speed(100.0), truncation=False)
     assert s.converged and s.info["linear_solver"] == "krylov" and s.info["unknowns"] == 31525
