@@ -33,6 +33,9 @@ def model() -> gf.Model:
     raw = copy.deepcopy(gf.load("type_a_spur_long_relief").raw)
     raw["operation"]["torque"] = "15 N*m"
     raw["operation"]["gyroscopic"] = False
+    for s in raw["shafts"]:  # one element per segment and 25 modes: the defaults before issue 13
+        s["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25
     return gf.load(raw)
 
 

@@ -28,15 +28,17 @@ def spur():
 
 @pytest.mark.slow
 def test_type_a_tooth_modes_are_listed():
-    """Defect 4: type A's tooth modes (28: stage 1, 29: stage 2, 38) are in the table; Modes=60 lists 60."""
+    """Defect 4: type A's tooth modes (28: stage 1, 29: stage 2; 40, Table 7's third stage-1 line) are
+    in the table; Modes=60 lists 60. (With the converged shafts of issue 13 the third tooth mode,
+    4861 Hz, ρ1 = 25 %, is mode 40, just past the default 40-mode table; mode 38 with one-element shafts.)"""
     st = ExplorerState(system="type_a_spur")
     tab = st.modal_table()
-    assert len(tab) >= 40 and {28, 29, 38} <= set(tab["mode"])
+    assert len(tab) >= 40 and {28, 29} <= set(tab["mode"])
     assert int(tab.loc[tab["ρ stage1 [%]"].idxmax(), "mode"]) == 28
     assert int(tab.loc[tab["ρ stage2 [%]"].idxmax(), "mode"]) == 29
-    assert tab.loc[38, "ρ stage1 [%]"] > 20
     st.modes = 60
     assert len(st.modal_table()) == 60 and st.param.selected_mode.bounds == (0, 59)
+    assert st.modal_table().loc[40, "ρ stage1 [%]"] > 20
     # critical speed column: Ω = 2π f / z_pinion for the first stage (mesh order = 27 teeth of the input pinion)
     z1 = st.model.spec.gears[0].teeth
     assert tab.loc[28, "critical speed stage1 [rad/s]"] == pytest.approx(
@@ -62,11 +64,22 @@ def test_invalid_speeds_give_a_message(spur, count, rng, needle):
         spur.speed_count, spur.speed_range, spur.error = 8, (100.0, 1500.0), ""
 
 
-def test_flagged_speeds_listed_and_marked(spur):
+@pytest.fixture(scope="module")
+def separating():
+    # the long-relief single stage loses contact partially at every speed (the plain spur unit did
+    # near 700 rad/s with one-element shafts; with the converged default it keeps contact, issue 13)
+    a = Explorer(system="single_stage_spur_long_relief", speed_count=4, modes=10)
+    a.speed_range = (300.0, 1200.0)
+    assert a.run(blocking=True) is not None, a.error
+    return a
+
+
+def test_flagged_speeds_listed_and_marked(separating):
     """Defect 7 / features: contact-loss speeds are named in the status and marked on the curves."""
+    spur = separating
     ds = spur.result
     loss = ds.speed.values[ds.contact_loss.values.reshape(ds.speed.size, -1).any(axis=1)]
-    assert loss.size >= 1  # the single stage at 1500 N·m loses contact near its resonance (700 rad/s)
+    assert loss.size >= 1
     assert f"contact loss at {', '.join(f'{s:.0f}' for s in loss)} rad/s" in spur.status
     marks = [el for el in spur.sf_te_plot() if type(el) is hv.Scatter and el.label == "contact loss"]
     assert len(marks) == 1
