@@ -6,6 +6,7 @@ share no code but the model file; with rigid, nearly massless shafts whose beari
 lumped supports, the FE in-plane modes must be the lumped ones.
 """
 
+import copy
 import numpy as np
 import pytest
 
@@ -168,8 +169,12 @@ def test_planet_phasing_cancels_harmonics_in_the_fe_response():
 
 
 def test_new_fields_keep_old_planetary_hashes():
-    # value recorded with the code before this session's fields (pin_errors, pin_*_stiffness, supports axial/tilt)
-    assert load("planetary_lin_parker").content_hash == "68815673c448789d"
+    # value recorded with the code before this session's fields (pin_errors, pin_*_stiffness, supports axial/tilt),
+    # with the shafts' one element per segment of that time (converged shafts became the default, issue 13)
+    raw0 = copy.deepcopy(load("planetary_lin_parker").raw)
+    for s in raw0["shafts"]:
+        s["elements_per_segment"] = 1
+    assert load(raw0).content_hash == "68815673c448789d"
     raw = lin_parker_fe(3)
     h = load(raw).content_hash
     raw["planetary_sets"][0]["pin_errors"] = ["1 um", "0 um", "0 um"]

@@ -97,7 +97,9 @@ def test_floquet_batch_with_gyroscopics_equals_per_problem(problems):
     for a, b, c in zip(batch, single, basile):
         assert abs(a.spectral_radius / b.spectral_radius - 1) < 1e-10
         assert a.stable == b.stable
-        assert np.abs(a.multipliers - b.multipliers).max() < 1e-9 * b.spectral_radius
+        # the multipliers as sets (their order from the eigen-solvers may differ): Hausdorff distance
+        d = np.abs(a.multipliers[:, None] - b.multipliers[None, :])
+        assert max(d.min(axis=0).max(), d.min(axis=1).max()) < 1e-9 * b.spectral_radius
         moved = np.abs(b.multipliers[:, None] - c.multipliers[None, :]).min(axis=1).max()
         assert moved > 1e-3  # the skew term moves multipliers (not always the largest)
 
