@@ -7,6 +7,7 @@ lumped supports, the FE in-plane modes must be the lumped ones.
 """
 
 import copy
+
 import numpy as np
 import pytest
 
