@@ -150,8 +150,32 @@ def select_modes(system, n_modes: int, by: str = "strain_energy", fmax: float | 
     if fmax is not None:
         elastic = elastic[md.frequency[elastic] <= fmax] if np.any(md.frequency[elastic] <= fmax) else elastic
     if by == "lowest":
-        chosen = elastic[:n_modes]
+        order = np.arange(elastic.size)
     else:
         share = md.strain_energy_fraction[elastic].sum(axis=1)
-        chosen = elastic[np.argsort(-share, kind="stable")[:n_modes]]
-    return np.sort(chosen)
+        # shares at round-off level (no mesh energy) tie, and ties go to the lower frequency:
+        # otherwise noise of 1e-27 would rank them and the basis would not be reproducible
+        share = np.where(share > 1e-12 * max(float(share.max(initial=0.0)), 1e-300), share, 0.0)
+        order = np.argsort(-share, kind="stable")
+    return elastic[_whole_groups(md.frequency[elastic], order, n_modes)]
+
+
+def _whole_groups(frequency: np.ndarray, order: np.ndarray, n_modes: int, rtol: float = 1e-6) -> np.ndarray:
+    """The first ``n_modes`` of ``order`` without splitting a group of degenerate modes
+    (frequencies equal to ``rtol``, e.g. the translational pairs of a planetary set): a basis with
+    one mode of a pair breaks the system's symmetry (planet phasing no longer cancels). A group that
+    does not fit in the remaining count is skipped for the next candidates. Sorted indices."""
+    taken = np.zeros(frequency.size, bool)
+    count = 0
+    for i in order:
+        if count >= n_modes:
+            break
+        if taken[i]:
+            continue
+        group = np.flatnonzero(np.abs(frequency - frequency[i]) <= rtol * abs(frequency[i]))
+        group = group[~taken[group]]
+        if count + group.size > n_modes:
+            continue
+        taken[group] = True
+        count += group.size
+    return np.flatnonzero(taken)

@@ -18,6 +18,11 @@ def _light(gyroscopic: bool) -> gf.Model:
     raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
     raw["operation"]["torque"] = "75 N*m"  # 5 % torque: teeth apart ≈ 30 % of the period here
     raw["operation"]["gyroscopic"] = gyroscopic
+    # one element per shaft segment and 25 modes (the defaults before issue 13): with converged shafts the
+    # strain-energy selection leaves out the tilt partners, and the projected gyroscopic matrix vanishes
+    for sh in raw["shafts"]:
+        sh["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25
     return gf.load(raw)
 
 

@@ -185,10 +185,20 @@ def test_nonlinear_tab_through_the_dashboard() -> None:
     two folds bound the band of coexistence (310…325 and 325…335 rad/s as in tests/analysis/
     test_continuation.py); gf.run run-up and run-down agree outside it and differ inside it
     (hysteresis), each on the branch drawn; the plot holds the dataset's values; SVG of the branch."""
+    import copy
+
     from gearframe.dashboard import Explorer
     from gearframe.dashboard.svgexport import svg_file
+    from gearframe.io import to_toml
 
     app = Explorer(system="single_stage_spur_long_relief", speed_count=4)
+    # the folds of tests/analysis/test_continuation.py were measured with one element per shaft
+    # segment and 25 modes (the defaults before issue 13): the same model, uploaded
+    raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
+    for sh in raw["shafts"]:
+        sh["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25
+    assert app.load_bytes(to_toml(raw).encode(), "long_relief_one_element.toml"), app.error
     assert app.set_torque(75.0), app.error
     nl = app.nonlinear
     nl.param.update(start=315.0, stop=335.0, n_sweep=3)

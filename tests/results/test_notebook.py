@@ -56,4 +56,6 @@ def test_sweeps_notebook_executes_and_shows_its_numbers(tmp_path):
     assert m, "compare cell printed nothing"
     a, b = float(m.group(1)), float(m.group(2))
     assert a > 0 and b > 0 and not np.isclose(a, b, rtol=1e-3)  # the relief depth changes the peak
-    assert max(a, b) <= sf_max * (1 + 1e-9)  # the peaks of a sweep whose maximum cell 4 showed
+    # the peaks of a sweep whose maximum cell 4 showed, up to the rounding of the printed figures
+    half_digit = max(0.5 * 10.0 ** -len(g.split(".")[1]) if "." in g else 0.5 for g in m.groups())
+    assert max(a, b) <= sf_max * (1 + 1e-9) + half_digit

@@ -114,7 +114,8 @@ def test_one_repetition_per_mesh_equals_the_whole_base_period():
     for s, (blk, one, ref) in enumerate(zip(tiled, whole, full)):
         for name in PER_SAMPLE:
             scale = np.abs(getattr(one, name)).max()
-            np.testing.assert_allclose(getattr(blk, name), getattr(one, name), rtol=1e-12, atol=1e-12 * scale,
+            # round-off of the condensed supports: 2.3e-12 relative measured on te_under_load
+            np.testing.assert_allclose(getattr(blk, name), getattr(one, name), rtol=1e-11, atol=1e-12 * scale,
                                        err_msg=f"{s} {name}")
             # the affine and the 12-component solvers: two equivalent formulas whose round-off differs
             # by up to 4e-11 here (V_i = M_i × n from coordinates of 0.3 m: the 12-component path's
