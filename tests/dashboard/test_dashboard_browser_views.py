@@ -5,11 +5,15 @@ go to ``$GEARFRAME_SCREENSHOTS``."""
 
 from __future__ import annotations
 
+import copy
 import re
 import time
 import xml.etree.ElementTree as ET
 
 import pytest
+
+import gearframe as gf
+from gearframe.io import to_toml
 
 from .test_dashboard_browser import _clean, _tab, _text, open_logged_page, server, shots  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
@@ -74,7 +78,17 @@ def _set(p, css: str, value: str) -> None:
 
 
 def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
-    _pick_system(pg, "single_stage_spur_long_relief")
+    # the long-relief unit with one element per shaft segment and 25 modes, uploaded: the model whose
+    # folds tests/analysis/test_continuation.py measured (with the converged-shaft default of issue 13
+    # and its 40 modes the branch takes over 800 s on a loaded machine)
+    raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
+    for sh in raw["shafts"]:
+        sh["elements_per_segment"] = 1
+    raw["solver"]["modes"] = 25
+    pg.locator(".gf-upload input[type=file]").set_input_files(
+        files=[{"name": "long_relief_one_element.toml", "mimeType": "application/toml",
+                "buffer": to_toml(raw).encode()}])
+    pg.wait_for_timeout(3000)
     pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
     _tab(pg, "Nonlinear")
     pg.locator(".gf-br-torque input").wait_for(timeout=30_000)
