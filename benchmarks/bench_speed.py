@@ -76,8 +76,14 @@ def modal_warm() -> dict:
     for name in catalog_names():
         gf.modal(gf.load(name))
         best = min((_timed(lambda: gf.modal(gf.load(name))) for _ in range(3)), key=lambda r: r[1])  # noqa: B023
-        system = assemble(gf.load(name))
-        _, c_full, _ = _timed(lambda: compute_excitations(system))  # noqa: B023
+        model = gf.load(name)
+        if model.spec.planetary_sets and not model.spec.meshes:
+            # gf.modal takes the lumped planetary stage here; the FE assembly may not exist
+            # (planetary_lin_parker: non-coaxial ring), so there is no full analysis to compare
+            c_full = float("nan")
+        else:
+            system = assemble(model)
+            _, c_full, _ = _timed(lambda: compute_excitations(system))  # noqa: B023
         out[name] = {"wall_ms": best[0] * 1e3, "cpu_ms": best[1] * 1e3, "full_qs_cpu_ms": c_full * 1e3}
         print(f"{name:34s} load+modal warm wall {best[0] * 1e3:7.1f} ms cpu {best[1] * 1e3:7.1f} ms   "
               f"(full quasi-static analysis alone: cpu {c_full * 1e3:7.1f} ms)", flush=True)
