@@ -50,3 +50,30 @@ def test_low_speed_limit_is_the_quasi_static_te_under_load_on_the_misaligned_uni
 
     assert err("te_approach") < 5e-3
     assert err("dte") > 3e-2
+
+
+def test_weighted_vectors_equal_the_per_cell_definition():
+    """Issue 17 s4: te_approach from the weighted structure vector V̄ = Σ k H V / Σ k H formed once
+    (approach.weighted_approach) equals the per-cell definition Σ k_i H_i (V_i·X) / Σ k_i H_i,
+    written here sample by sample, to 1e-12 of its largest value (misaligned unit: cells differ)."""
+    from gearframe.analysis.approach import weighted_approach
+    from gearframe.analysis.options import split_options
+
+    model = gf.load("single_stage_spur_misaligned")
+    b = split_options(model, None, {}).reduced_system(model)
+    per = [b.for_speed(v) for v in (300.0, 900.0)]
+    rng = np.random.default_rng(3)
+    m, N = per[0].basis.shape[1], per[0].mean.excitations.angle.size
+    delta = [1e-6 * rng.standard_normal((m, N)) for _ in per]
+    got = weighted_approach(per, delta)
+    for p, (r, d) in enumerate(zip(per, delta)):
+        for s, (me, e) in enumerate(zip(r.system.meshes, r.mean.excitations.meshes)):
+            X = r.mean.static[me.dofs][:, None] + r.basis[me.dofs] @ d  # (12, N)
+            ref = np.empty(N)
+            for j in range(N):
+                w = e.cell_stiffness[j] * e.in_contact[j]
+                if w.sum() == 0:
+                    w = e.cell_stiffness[j]
+                ref[j] = np.sum(w * (e.cell_vectors[j] @ X[:, j])) / w.sum()
+            assert np.abs(ref).max() > 0 and np.ptp(e.cell_vectors, axis=1).max() > 0  # cells differ
+            np.testing.assert_allclose(got[p, s], ref, rtol=0, atol=1e-12 * np.abs(ref).max())
