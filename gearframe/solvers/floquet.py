@@ -230,7 +230,7 @@ def _mesh_channel(p0: ParametricProblem) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def _modal_recurrence(m: np.ndarray, c: np.ndarray, k: np.ndarray, wc: float, dt: np.ndarray,
-                      channel: tuple[np.ndarray, np.ndarray, np.ndarray], chunk: int = 32, workers: int = 1) -> np.ndarray | None:
+                      channel: tuple[np.ndarray, np.ndarray, np.ndarray], chunk: int | None = None, workers: int = 1) -> np.ndarray | None:
     """Monodromies Π_j (I + X_j) Q (P, 2n, 2n) of the Strang splitting, in the modes' eigen-coordinates.
 
     Per mode α the constant block B_α = [[0, ω_c], [−k_α/(m_α ω_c), −c_α/m_α]] has the
@@ -253,6 +253,10 @@ def _modal_recurrence(m: np.ndarray, c: np.ndarray, k: np.ndarray, wc: float, dt
     n = m.size
     Lm = np.ascontiguousarray(L / m[:, None])  # M⁻¹ L (n, q)
     Ra = np.ascontiguousarray(R * (2 * w.imag * -1)[None, :])  # w = −i|w|: R top = Ra · Im ŷ
+    if chunk is None:  # speeds whose state fits in a core's cache (floquet_coupled.cache_chunk)
+        from .floquet_coupled import cache_chunk
+
+        chunk = cache_chunk(n)
     chunks = [dt[lo:lo + chunk] for lo in range(0, dt.size, chunk)]
 
     def run(h: np.ndarray) -> np.ndarray:  # one chunk of speeds, whose state stays in cache

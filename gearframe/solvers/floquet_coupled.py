@@ -25,7 +25,18 @@ import numpy as np
 from .problem import ParametricProblem
 from .state_modes import StateModes, state_modes
 
-__all__ = ["coupled_monodromies"]
+__all__ = ["coupled_monodromies", "cache_chunk"]
+
+#: bytes of recurrence state per chunk of speeds: the state and the kick buffer stay in a
+#: core's L2 cache (1 MiB here); 32 speeds of 60 modes (3.7 MB) ran 1.7x slower (issue 17 s4)
+STATE_BYTES = 3.2e5
+
+
+def cache_chunk(n: int, floats_per_speed: int | None = None) -> int:
+    """Speeds per chunk of a Floquet recurrence whose state per speed is 2n × 2n floats
+    (``floats_per_speed`` to override), so that it fits in :data:`STATE_BYTES`; at least 1."""
+    per = 8 * (floats_per_speed if floats_per_speed is not None else 4 * n * n)
+    return max(1, int(STATE_BYTES // per))
 
 
 def _paired(lam: np.ndarray, n: int) -> np.ndarray | None:
@@ -38,12 +49,14 @@ def _paired(lam: np.ndarray, n: int) -> np.ndarray | None:
 
 
 def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.ndarray, np.ndarray, np.ndarray],
-                        chunk: int = 32, modes: StateModes | None = None) -> np.ndarray | None:
+                        chunk: int | None = None, modes: StateModes | None = None) -> np.ndarray | None:
     """Monodromies (P, 2n, 2n) of the scaled state [δ, δ̇/ω_c] for problems with diagonal M, K.
 
     The problems differ in period and damping only; ``channel`` is the mesh channel of
     the first (:func:`.floquet._mesh_channel`); ``modes`` their state modes with the ω_c of
-    :func:`.state_modes.state_modes` (computed when None). None when the state modes do not apply.
+    :func:`.state_modes.state_modes` (computed when None); ``chunk`` speeds per recurrence
+    (None: :func:`cache_chunk`; each speed's products are independent, so any chunk gives the
+    same numbers). None when the state modes do not apply.
     """
     p0 = problems[0]
     n = p0.n_dof
@@ -70,6 +83,7 @@ def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.nda
     CT = np.ascontiguousarray(np.swapaxes(C, 1, 2))  # (N, q', q)
     dt = np.array([p.period for p in problems]) / p0.n_samples
     out = []
+    chunk = chunk or cache_chunk(n)
     for lo in range(0, len(problems), chunk):
         s = slice(lo, lo + chunk)
         step = np.exp(lam[s] * dt[s, None])[:, None, :]  # (P', 1, n): Q in the state modes

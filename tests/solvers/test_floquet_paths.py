@@ -65,3 +65,15 @@ def test_ism_threads_give_the_same_numbers():
         np.testing.assert_array_equal(a.response, b.response)
         assert a.info["spectral_radius"] == b.info["spectral_radius"]
     assert sum(s.converged for s in one) >= 30  # most speeds converge (the test means something)
+
+
+def test_cache_sized_chunks_of_the_eigen_coordinates_give_the_same_monodromies():
+    """Issue 17 s4: default (cache-sized) chunks vs one speed per chunk, to 1e-13."""
+    p = _modal_problem(True, n=4)
+    m, c, k = np.diag(p.mass), np.diag(p.damping), np.diag(p.stiffness)
+    wc = float(np.sqrt(k.sum() / m.sum()))
+    dt = np.linspace(1 / 1200.0, 1 / 150.0, 7) / p.n_samples
+    ch = fl._mesh_channel(p)
+    Z1 = fl._modal_recurrence(m, c, k, wc, dt, ch)
+    Z2 = fl._modal_recurrence(m, c, k, wc, dt, ch, chunk=1)
+    assert np.abs(Z1 - Z2).max() <= 1e-13 * np.abs(Z2).max()

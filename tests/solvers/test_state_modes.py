@@ -130,3 +130,15 @@ def test_type_a_gyroscopic_state_modes_equal_direct_methods(monkeypatch):
         assert a.converged and r.converged
         assert rel(a.response, r.response) < 1e-8
     np.testing.assert_allclose(radii, ref_radii, rtol=1e-10)
+
+
+def test_cache_sized_chunks_give_the_same_monodromies(problems):
+    """Issue 17 s4: the coupled recurrence in cache-sized chunks of speeds (floquet_coupled.cache_chunk)
+    gives the monodromies of one chunk per speed and of one chunk for all, to 1e-13 (each speed's
+    products are independent; measured bit-equal), and the chunk rule fits the state in STATE_BYTES."""
+    fc = importlib.import_module("gearframe.solvers.floquet_coupled")
+    ch = fl._mesh_channel(problems[0])
+    ref = fc.coupled_monodromies(problems, ch, chunk=1)
+    for c in (None, 2, len(problems)):
+        assert rel(fc.coupled_monodromies(problems, ch, chunk=c), ref) < 1e-13
+    assert fc.cache_chunk(60) == 2 and fc.cache_chunk(25) == 16 and fc.cache_chunk(200) == 1
