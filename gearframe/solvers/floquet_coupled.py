@@ -49,15 +49,19 @@ def _paired(lam: np.ndarray, n: int) -> np.ndarray | None:
 
 
 def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.ndarray, np.ndarray, np.ndarray],
-                        chunk: int | None = None, modes: StateModes | None = None) -> np.ndarray | None:
+                        chunk: int | None = None, modes: StateModes | None = None,
+                        block_steps: int | None = None) -> np.ndarray | None:
     """Monodromies (P, 2n, 2n) of the scaled state [δ, δ̇/ω_c] for problems with diagonal M, K.
 
     The problems differ in period and damping only; ``channel`` is the mesh channel of
     the first (:func:`.floquet._mesh_channel`); ``modes`` their state modes with the ω_c of
     :func:`.state_modes.state_modes` (computed when None); ``chunk`` speeds per recurrence
     (None: :func:`cache_chunk`; each speed's products are independent, so any chunk gives the
-    same numbers). None when the state modes do not apply.
+    same numbers); ``block_steps`` steps per block of :func:`.floquet_blocked.blocked_recurrence`
+    (None: its default; 1: the one-step loop below, the reference). None when the state modes do not apply.
     """
+    from .floquet_blocked import BLOCK_STEPS, blocked_recurrence
+
     p0 = problems[0]
     n = p0.n_dof
     m, k = np.diag(p0.mass), np.diag(p0.stiffness)
@@ -89,6 +93,10 @@ def coupled_monodromies(problems: list[ParametricProblem], channel: tuple[np.nda
         step = np.exp(lam[s] * dt[s, None])[:, None, :]  # (P', 1, n): Q in the state modes
         scale = (-dt[s] / wc)[:, None, None]
         yT = np.ascontiguousarray(np.swapaxes(W1[s], 1, 2))  # z = I
+        if (block_steps or BLOCK_STEPS) > 1:
+            blocked_recurrence(yT, lam[s], RvT[s], LwT[s], C, dt[s], wc, block_steps or BLOCK_STEPS)
+            out.append(2 * (V1[s] @ np.swapaxes(yT, 1, 2)).real)
+            continue
         yf = yT.view(float)  # (P', 2n, 2n)
         Rrs, Lws = Rr[s], LwTf[s]
         buf = np.empty_like(yf)  # preallocated: temporaries of this size would be mapped anew every step

@@ -142,3 +142,23 @@ def test_cache_sized_chunks_give_the_same_monodromies(problems):
     for c in (None, 2, len(problems)):
         assert rel(fc.coupled_monodromies(problems, ch, chunk=c), ref) < 1e-13
     assert fc.cache_chunk(60) == 2 and fc.cache_chunk(25) == 16 and fc.cache_chunk(200) == 1
+
+
+@pytest.mark.parametrize("steps", [2, 3, 8, 50])
+def test_blocked_recurrence_equals_the_one_step_loop(problems, steps):
+    """Issue 17 s4: s Strang steps at a time (floquet_blocked: the rank-q kicks of a block folded
+    into one update by back substitution, exact algebra) give the one-step loop's monodromies to
+    1e-11 and spectral radii to 1e-11, also when s does not divide N (3, 50) and with the state
+    modes' coupling of the gyroscopic disk; the control (blocks with a kick dropped) moves them."""
+    fc = importlib.import_module("gearframe.solvers.floquet_coupled")
+    ch = fl._mesh_channel(problems[0])
+    ref = fc.coupled_monodromies(problems, ch, block_steps=1)
+    got = fc.coupled_monodromies(problems, ch, block_steps=steps)
+    assert rel(got, ref) < 1e-11
+    r0 = np.array([np.abs(np.linalg.eigvals(z)).max() for z in ref])
+    r1 = np.array([np.abs(np.linalg.eigvals(z)).max() for z in got])
+    assert np.abs(r1 / r0 - 1).max() < 1e-11
+    L, C, R = ch
+    C2 = C.copy()
+    C2[::steps] = 0  # control: the first kick of every block dropped
+    assert rel(fc.coupled_monodromies(problems, (L, C2, R), block_steps=steps), ref) > 1e-6
