@@ -6,6 +6,8 @@ Not a timed test. ``python benchmarks/bench_speed.py [--json out.json]``.
    end to end with the ISM's default threads (2 on a 2-core machine) and with
    ``threads=1``; the same without stability; the Floquet recurrence alone, old
    (top, bot) state algebra vs the modes' eigen-coordinates, on the same 160 problems.
+4. (issue 17, session 4; ``--session4`` runs only this) type A, 160 speeds, default options, at
+   25, 40 and 60 modes, before/after this session's Floquet and te_approach changes.
 3. (issue 17, session 3; ``--gyroscopic`` runs only this) the same type A run with
    ``[operation] gyroscopic`` on, off, and "before" (the previous coupled-damping path),
    with the largest SF(TE) difference and the stable flags, on vs before.
@@ -143,14 +145,79 @@ def type_a_gyroscopic(name: str = "type_a_spur", before: bool = True) -> dict:
     return res
 
 
+def _approach_per_cell(per, delta) -> np.ndarray:  # noqa: ANN001
+    """te_approach as it was before issue 17 session 4 (a per-cell einsum per speed), for "before"."""
+    P, N = len(delta), delta[0].shape[-1] if len(delta) else 0
+    out = np.zeros((P, len(per[0].system.meshes), N))
+    for p, (r, d) in enumerate(zip(per, delta)):
+        for s, (me, e) in enumerate(zip(r.system.meshes, r.mean.excitations.meshes)):
+            if e.cell_vectors is None:
+                out[p, s] = np.nan
+                continue
+            x = r.mean.static[me.dofs][:, None] + r.basis[me.dofs] @ d
+            app = np.einsum("jck,kj->jc", e.cell_vectors, x)
+            w = e.cell_stiffness * e.in_contact
+            w = np.where((w.sum(axis=1) > 0)[:, None], w, e.cell_stiffness)
+            out[p, s] = (w * app).sum(axis=1) / w.sum(axis=1)
+    return out
+
+
+def type_a_session4(name: str = "type_a_spur", mode_counts=(25, 40, 60), repeat: int = 1) -> dict:  # noqa: ANN001
+    """Issue 17 session 4: type A, 160 speeds, default options (stability and gyroscopic on), at 25, 40
+    and 60 modes, "before" (Floquet in chunks of 32 speeds, one Strang step at a time, te_approach per
+    cell and speed) and "after" (cache-sized chunks, 4 steps a block, V̄ formed once), in one process.
+
+    Each configuration after a warm-up (assembly, modes, quasi-static analysis cached on the model);
+    the largest relative SF(TE) difference and the stable flags after vs before are printed (the
+    spectral radii are compared in tests/solvers/test_state_modes.py, to 1e-11).
+    """
+    fc = importlib.import_module("gearframe.solvers.floquet_coupled")
+    fb = importlib.import_module("gearframe.solvers.floquet_blocked")
+    run_mod = importlib.import_module("gearframe.analysis.run")
+    state_bytes, steps, approach = fc.STATE_BYTES, fb.BLOCK_STEPS, run_mod.weighted_approach
+    res: dict = {"load_before": os.getloadavg()[0]}
+    for m in mode_counts:
+        model = gf.load(name)
+        gf.run(model, SPEEDS[:2], modes=m)  # warm-up
+        out = {}
+        for label in ("before", "after") * repeat:
+            if label == "before":
+                fc.STATE_BYTES, fb.BLOCK_STEPS, run_mod.weighted_approach = 32 * 32.0 * m * m, 1, _approach_per_cell
+            try:
+                w, c, ds = _timed(lambda: gf.run(model, SPEEDS, modes=m))  # noqa: B023
+            finally:
+                fc.STATE_BYTES, fb.BLOCK_STEPS, run_mod.weighted_approach = state_bytes, steps, approach
+            best = res.get(f"{m}_{label}")
+            if best is None or c < best["cpu_s"]:
+                res[f"{m}_{label}"] = {"wall_s": w, "cpu_s": c, "load": os.getloadavg()[0]}
+            out[label] = ds
+            print(f"{name} 160 speeds, {m} modes, {label:6s} wall {w:7.2f} s  cpu {c:7.2f} s  "
+                  f"load {os.getloadavg()[0]:.1f}", flush=True)
+        a, b = out["after"], out["before"]
+        d_sf = float(np.abs(a.sf_te.values / b.sf_te.values - 1).max())
+        r = {k: res[f"{m}_before"][f"{k}_s"] / res[f"{m}_after"][f"{k}_s"] for k in ("wall", "cpu")}
+        res[f"{m}_ratio"] = {**r, "max_rel_sf_te": d_sf,
+                             "same_stable": bool(np.array_equal(a.stable.values, b.stable.values))}
+        print(f"  {m} modes: before/after wall {r['wall']:.2f}x cpu {r['cpu']:.2f}x; max |dSF(TE)| {d_sf:.1e}, "
+              f"same stable flags {res[f'{m}_ratio']['same_stable']}", flush=True)
+    res["load_after"] = os.getloadavg()[0]
+    return res
+
+
 def main(argv=None) -> dict:  # noqa: ANN001
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", default=None)
     ap.add_argument("--skip-type-a", action="store_true")
     ap.add_argument("--gyroscopic", action="store_true", help="only item 3: gyroscopic on / off / before")
     ap.add_argument("--no-before", action="store_true", help="item 3 without the (slow) previous path")
+    ap.add_argument("--session4", action="store_true", help="only issue 17 session 4: before/after at 25, 40, 60 modes")
+    ap.add_argument("--modes", default="25,40,60", help="mode counts of --session4")
+    ap.add_argument("--repeat", type=int, default=1, help="--session4: alternate before/after this many times, keep the best CPU")
     args = ap.parse_args(argv)
     warnings.filterwarnings("ignore")
+    if args.session4:
+        counts = tuple(int(x) for x in args.modes.split(","))
+        return write_json({"session4": type_a_session4(mode_counts=counts, repeat=args.repeat)}, args.json)
     if args.gyroscopic:
         return write_json({"gyroscopic": type_a_gyroscopic(before=not args.no_before)}, args.json)
     res = {"modal": modal_warm()}

@@ -27,7 +27,7 @@ import numpy as np
 __all__ = ["BLOCK_STEPS", "blocked_recurrence"]
 
 #: steps per block of the recurrence (measured on type A, 60 modes: see docs/benchmarks.md)
-BLOCK_STEPS = 8
+BLOCK_STEPS = 4
 
 
 def _interleave(Oc: np.ndarray) -> np.ndarray:

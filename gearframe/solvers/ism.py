@@ -384,7 +384,6 @@ class IterativeSpectralMethod(PeriodicSolver):
                 "retained_stiffness": int(np.count_nonzero(np.any(dK != 0, axis=0))),
                 "damping_coupling": mf.damping_coupling,
                 "diverged": bool(diverged[i]),
-                "spectrum": mf.to_problem(D[i]) if mf.transformed else D[i].copy(),
             }
             stable = None
             if floquets is not None:
