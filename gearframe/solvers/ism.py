@@ -70,7 +70,7 @@ from .spectral import (
     synthesis,
     weights,
 )
-from .state_modes import StateSpaceTransfer, state_modes
+from .state_modes import StateSpaceTransfer, joined, state_modes
 
 #: memory per batch for the n × n receptances of CoupledTransfer [bytes]; larger batches are split
 _COUPLED_BYTES = 2.56e8
@@ -176,10 +176,11 @@ def _in_memory_chunks(solver: IterativeSpectralMethod, batch: list[ParametricPro
     size = max(1, int(_CHUNK_BYTES // (16 * n * (N // 2 + 1))))
     if size >= len(batch):
         return solver._run(batch, **opts)
-    quiet = {**opts, "stability": False}
+    sink: list = []  # the chunks' state modes (gyroscopic damping), shared with the Floquet recurrence
+    quiet = {**opts, "stability": False, "_modes_sink": sink}
     sols = [s for i in range(0, len(batch), size) for s in solver._run(batch[i:i + size], **quiet)]
     if opts["stability"]:
-        for s, f in zip(sols, floquet_batch(batch, opts["floquet_substeps"])):
+        for s, f in zip(sols, floquet_batch(batch, opts["floquet_substeps"], joined(sink, len(batch)))):
             s.stable = f.stable
             s.info.update(floquet_multipliers=f.multipliers, spectral_radius=f.spectral_radius,
                           instability=bool(not s.converged and not f.stable))
@@ -261,6 +262,7 @@ class IterativeSpectralMethod(PeriodicSolver):
             if sm is not None:  # exact, O(n) per harmonic (solvers/state_modes.py)
                 Tf = StateSpaceTransfer(sm, mf.m, om)
                 modes = None if mf.transformed else sm  # shared with the Floquet recurrence
+                o.get("_modes_sink", []).append(modes)
             else:  # ill-conditioned state modes: n × n inverses per harmonic, in memory-bounded chunks
                 chunk = max(1, int(_COUPLED_BYTES // (16 * mf.k.size**2 * (K + 1))))
                 if len(problems) > chunk:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["StateModes", "StateSpaceTransfer", "state_modes"]
+__all__ = ["StateModes", "StateSpaceTransfer", "joined", "state_modes"]
 
 #: largest accepted condition number of the eigenvector matrices V_p
 MAX_CONDITION = 1e8
@@ -62,9 +62,23 @@ def state_modes(m: np.ndarray, k: np.ndarray, C: np.ndarray, wc: float | None = 
         A[:, n:, :n] -= ka / (m[:, None] * wc)
     A[:, n:, n:] = -C / m[None, :, None]
     lam, V = np.linalg.eig(A)
-    if not np.all(np.isfinite(lam)) or np.linalg.cond(V).max() > MAX_CONDITION:
+    if not np.all(np.isfinite(lam)):
         return None
-    return StateModes(lam, V, np.linalg.inv(V), wc)
+    W = np.linalg.inv(V)
+    # ‖V‖_F ‖V⁻¹‖_F ≥ cond₂(V): refuses at least what the 2-norm condition number would, without
+    # an SVD per speed (issue 17 s4: the SVDs were 16 % of state_modes on type A at 60 modes)
+    if not np.all(np.isfinite(W)) or (np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(W, axis=(1, 2))).max() > MAX_CONDITION:
+        return None
+    return StateModes(lam, V, W, wc)
+
+
+def joined(parts: list[StateModes | None], count: int) -> StateModes | None:
+    """The state modes of consecutive chunks of speeds as one, or None unless every chunk has them,
+    with one ω_c, for ``count`` speeds in all (issue 17 s4: the ISM's chunks share them with Floquet)."""
+    if not parts or any(p is None for p in parts) or len({p.wc for p in parts}) != 1 \
+            or sum(p.lam.shape[0] for p in parts) != count:
+        return None
+    return StateModes(*(np.concatenate([getattr(p, f) for p in parts]) for f in ("lam", "V", "W")), parts[0].wc)
 
 
 class StateSpaceTransfer:

@@ -162,3 +162,26 @@ def test_blocked_recurrence_equals_the_one_step_loop(problems, steps):
     C2 = C.copy()
     C2[::steps] = 0  # control: the first kick of every block dropped
     assert rel(fc.coupled_monodromies(problems, (L, C2, R), block_steps=steps), ref) > 1e-6
+
+
+def test_chunked_ism_shares_its_state_modes_with_floquet(problems, monkeypatch):
+    """Issue 17 s4: when the ISM iterates in chunks of speeds, their state modes are joined for the
+    Floquet recurrence (not recomputed): spectral radii equal the one-chunk run to 1e-12, and
+    state_modes runs once per chunk only."""
+    ism_mod = importlib.import_module("gearframe.solvers.ism")
+    ism = get("ism")
+    one = ism.solve_batch(problems, threads=1)
+    calls = []
+    orig = ism_mod.state_modes
+    monkeypatch.setattr(ism_mod, "state_modes", lambda *a, **k: calls.append(1) or orig(*a, **k))
+    per = 16 * problems[0].n_dof * (problems[0].n_samples // 2 + 1)
+    monkeypatch.setattr(ism_mod, "_CHUNK_BYTES", 2.5 * per)  # chunks of 2 and 1 speeds
+    cnt = {"n": 0}
+    fc = importlib.import_module("gearframe.solvers.floquet_coupled")
+    orig_sm = fc.state_modes
+    monkeypatch.setattr(fc, "state_modes", lambda *a, **k: cnt.__setitem__("n", cnt["n"] + 1) or orig_sm(*a, **k))
+    two = ism.solve_batch(problems, threads=1)
+    assert len(calls) == 2 and cnt["n"] == 0  # the ISM's two chunks; none recomputed for Floquet
+    for a, b in zip(one, two):
+        assert abs(a.info["spectral_radius"] / b.info["spectral_radius"] - 1) < 1e-12
+        assert np.abs(a.response - b.response).max() < 1e-10 * np.abs(a.response).max()
