@@ -24,10 +24,12 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["BLOCK_STEPS", "blocked_recurrence"]
+__all__ = ["BLOCK_STEPS", "SEGMENT_BYTES", "blocked_recurrence"]
 
 #: steps per block of the recurrence (measured on type A, 60 modes: see docs/benchmarks.md)
 BLOCK_STEPS = 4
+#: bytes of the block updates U_b held at once (long base periods: type_a_pitch_all has N = 278 208)
+SEGMENT_BYTES = 3.2e7
 
 
 def _interleave(Oc: np.ndarray) -> np.ndarray:
@@ -46,12 +48,17 @@ def blocked_recurrence(yT: np.ndarray, lam: np.ndarray, RvT: np.ndarray, LwT: np
     The last N mod ``steps`` samples are one block of their own length.
     """
     N = C.shape[0]
+    P, n = lam.shape
+    # blocks per segment: the segment's U_b (P, nb, s q', n) complex stays within SEGMENT_BYTES
+    per_block = 16 * P * steps * C.shape[2] * n
+    seg = max(1, int(SEGMENT_BYTES // per_block))
     lo = 0
     for s in (steps, N % steps):
         nb = (N - lo) // s if s else 0
-        if nb:
-            _blocks(yT, lam, RvT, LwT, C[lo:lo + nb * s].reshape(nb, s, *C.shape[1:]), dt, wc)
-            lo += nb * s
+        for b0 in range(0, nb, seg):
+            b1 = min(nb, b0 + seg)
+            _blocks(yT, lam, RvT, LwT, C[lo + b0 * s:lo + b1 * s].reshape(b1 - b0, s, *C.shape[1:]), dt, wc)
+        lo += nb * s
     return yT
 
 

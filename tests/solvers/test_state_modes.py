@@ -185,3 +185,14 @@ def test_chunked_ism_shares_its_state_modes_with_floquet(problems, monkeypatch):
     for a, b in zip(one, two):
         assert abs(a.info["spectral_radius"] / b.info["spectral_radius"] - 1) < 1e-12
         assert np.abs(a.response - b.response).max() < 1e-10 * np.abs(a.response).max()
+
+
+def test_blocked_recurrence_in_segments_gives_the_same_monodromies(problems, monkeypatch):
+    """Issue 17 s4: the block updates are formed segment by segment (memory bound for long base
+    periods); segments of one block give the same monodromies as one segment, to 1e-13."""
+    fc = importlib.import_module("gearframe.solvers.floquet_coupled")
+    fb = importlib.import_module("gearframe.solvers.floquet_blocked")
+    ch = fl._mesh_channel(problems[0])
+    ref = fc.coupled_monodromies(problems, ch)
+    monkeypatch.setattr(fb, "SEGMENT_BYTES", 1.0)
+    assert rel(fc.coupled_monodromies(problems, ch), ref) < 1e-13
