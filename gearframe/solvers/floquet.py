@@ -325,7 +325,13 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1, modes=No
     wc = float(np.sqrt(max(abs(k.sum()), 1e-300) / m.sum()))
     dt = np.array([p.period for p in problems]) / p0.n_samples
     channel = _mesh_channel(p0)
-    Z = _modal_recurrence(m, c, k, wc, dt, channel)
+    from .floquet_blocked import diagonal_modes  # the blocked recurrence in closed-form state modes
+    from .floquet_coupled import coupled_monodromies
+
+    dm = diagonal_modes(m, c, k, wc, len(problems))
+    Z = None if dm is None else coupled_monodromies(problems, channel, modes=dm)
+    if Z is None:
+        Z = _modal_recurrence(m, c, k, wc, dt, channel)
     if Z is None:
         Z = _state_recurrence(m, c, k, wc, dt, channel)
     return [_result(Zp) for Zp in Z]

@@ -24,12 +24,38 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["BLOCK_STEPS", "SEGMENT_BYTES", "blocked_recurrence"]
+__all__ = ["BLOCK_STEPS", "SEGMENT_BYTES", "blocked_recurrence", "diagonal_modes"]
 
 #: steps per block of the recurrence (measured on type A, 60 modes: see docs/benchmarks.md)
 BLOCK_STEPS = 4
 #: bytes of the block updates U_b held at once (long base periods: type_a_pitch_all has N = 278 208)
 SEGMENT_BYTES = 3.2e7
+
+
+def diagonal_modes(m: np.ndarray, c: np.ndarray, k: np.ndarray, wc: float, count: int):  # noqa: ANN201
+    """The state modes (:class:`.state_modes.StateModes`, ``count`` equal copies) of diagonal m, c, k in
+    closed form, or None when a mode is not underdamped.
+
+    Per mode α the block [[0, ω_c], [−k_α/(m_α ω_c), −c_α/m_α]] has λ_α, λ̄_α with eigenvectors
+    [1, λ/ω_c] and, inverting the 2 × 2 block, y_α = (λ̄_α top_α − ω_c bot_α)/(λ̄_α − λ_α)
+    (the eigen-coordinates of :func:`.floquet._modal_recurrence`).
+    """
+    from .state_modes import StateModes
+
+    t = -c / m
+    disc = t * t / 4 - k / m
+    if np.any(disc >= -1e-12 * np.maximum(t * t / 4, 1e-300)):
+        return None
+    n = m.size
+    lam = t / 2 + 1j * np.sqrt(-disc)
+    lb = np.conj(lam)
+    i, j = np.arange(n), np.arange(n) + n
+    V = np.zeros((2 * n, 2 * n), dtype=complex)
+    W = np.zeros_like(V)
+    V[i, i], V[j, i], V[i, j], V[j, j] = 1.0, lam / wc, 1.0, lb / wc
+    W[i, i], W[i, j], W[j, i], W[j, j] = lb / (lb - lam), -wc / (lb - lam), -lam / (lb - lam), wc / (lb - lam)
+    tile = (count, 1, 1)
+    return StateModes(np.tile(np.concatenate([lam, lb]), (count, 1)), np.tile(V, tile), np.tile(W, tile), wc)
 
 
 def _interleave(Oc: np.ndarray) -> np.ndarray:

@@ -77,3 +77,25 @@ def test_cache_sized_chunks_of_the_eigen_coordinates_give_the_same_monodromies()
     Z1 = fl._modal_recurrence(m, c, k, wc, dt, ch)
     Z2 = fl._modal_recurrence(m, c, k, wc, dt, ch, chunk=1)
     assert np.abs(Z1 - Z2).max() <= 1e-13 * np.abs(Z2).max()
+
+
+@pytest.mark.parametrize("kind, n", [(True, 4), (False, 4), ("rank_two", 6)])
+def test_closed_form_state_modes_with_blocks_equal_the_eigen_coordinate_loop(kind, n):
+    """Issue 17 s4: diagonal damping goes through the blocked recurrence (floquet_blocked) in the
+    closed-form state modes; its monodromies equal the one-step eigen-coordinate loop to 1e-10,
+    and V W = I for those modes (1e-12)."""
+    fb = importlib.import_module("gearframe.solvers.floquet_blocked")
+    fc = importlib.import_module("gearframe.solvers.floquet_coupled")
+    p = _modal_problem(kind, n=n)
+    probs = _speeds(p)
+    m, c, k = np.diag(p.mass), np.diag(p.damping), np.diag(p.stiffness)
+    wc = float(np.sqrt(k.sum() / m.sum()))
+    dm = fb.diagonal_modes(m, c, k, wc, len(probs))
+    assert np.abs(dm.V[0] @ dm.W[0] - np.eye(2 * n)).max() < 1e-12
+    dt = np.array([q.period for q in probs]) / p.n_samples
+    ch = fl._mesh_channel(p)
+    ref = fl._modal_recurrence(m, c, k, wc, dt, ch)
+    got = fc.coupled_monodromies(probs, ch, modes=dm, block_steps=3)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
+    for a, q in zip(floquet_batch(probs), probs):
+        assert a.spectral_radius == pytest.approx(floquet(q).spectral_radius, rel=1e-10)
