@@ -300,7 +300,8 @@ def floquet_batch(problems: list[ParametricProblem], substeps: int = 1, modes=No
     whose damping differs (a speed-dependent velocity matrix) are batched by
     equal damping, unless some damping is not diagonal (gyroscopic Ω ΦᵀGΦ): then one
     batch in the per-speed state modes (:mod:`.floquet_coupled`; ``modes``: their
-    :class:`~.state_modes.StateModes` if already computed, e.g. by the ISM). Falls back
+    :class:`~.state_modes.StateModes` if already computed, e.g. by the ISM). Diagonal damping runs in
+    closed-form state modes through the same s-step blocks (:mod:`.floquet_blocked`). Falls back
     to :func:`floquet` per problem when M, C, K are not diagonal or ``substeps`` > 1.
     """
     if not problems:
