@@ -4,7 +4,10 @@ The problem is built once with its cells (the unilateral law of
 :class:`~gearframe.solvers.ContactModel`); the only speed dependence is the
 time scale (Ω = speed / base-period revolutions), the inertial forces
 ∝ speed² and, with ``[operation] gyroscopic`` on, the velocity matrix
-C + speed Φᵀ[G]Φ (so ∂R/∂Ω carries the gyroscopic term too). The solver (``hbm``) traces the branch by pseudo-arclength, so it
+C + speed Φᵀ[G]Φ (so ∂R/∂Ω carries the gyroscopic term too). Speed-dependent bearings and
+``[[excitations]]`` (issue #18) enter through :mod:`.continuation_speed`: the branch keeps the
+reference speed's pseudo-modes and static deflection, and their changes with speed are projected
+on them (∂R/∂Ω carries those too). The solver (``hbm``) traces the branch by pseudo-arclength, so it
 may fold back: the dataset runs along ``point`` with ``speed(point)``.
 """
 
@@ -18,6 +21,7 @@ import xarray as xr
 from ..errors import InputError
 from ..model import load
 from ..units import unit_attrs
+from .continuation_speed import BranchVariation, check_followable
 from .options import BUILD_OPTIONS as _BUILD_OPTS
 from .reduction import reduced_system
 from .run import results_dataset, speeds_array
@@ -80,14 +84,40 @@ def continuation(model, speed=None, solver: str | None = None, **opts: Any) -> x
     force2 = None if b.inertial_force is None else b.inertial_force * revs**2  # per Ω²
     # gyroscopic velocity matrix: C + speed Φᵀ G Φ = C + Ω (revs Φᵀ G Φ), as ReducedSystem.at_speed
     extra = {} if b.gyroscopic is None else {"damping1": b.gyroscopic * revs}
+    check_followable(b.system)
+    variation = BranchVariation(b)
+    if variation.active:  # speed-dependent bearings, [[excitations]] (issue #18)
+        extra["variation"] = variation
     branch = slv.follow_branch(b.problem, (ends[0] / revs, ends[1] / revs), force2=force2, **extra, **solver_opts)
     speeds = branch["omega"] * revs
     sols = branch["solutions"]
     if not sols:
         raise InputError(f"no converged orbit at {ends[0]:.6g} rad/s to start the branch from ({branch['status']})",
                          "speed")
-    ds = results_dataset(b, speeds, sols, slv.name, branch["options"])
+    per = point_views(b, speeds) if b.system.speed_elements else None
+    ds = results_dataset(b, speeds, sols, slv.name, branch["options"], per=per)
     return point_dataset(ds, speeds, sols, branch)
+
+
+def point_views(b, speeds: np.ndarray) -> list:
+    """Per branch point, what the run dataset reads (``dte_offset``, ``dte_vectors``, ``basis``,
+    ``mean.static``, ``mean.excitations``): the branch's basis Φ and X̄o of the reference speed, with the
+    averaged structure vectors V̂_ms (eq. 8) and quasi-static excitations of the supports at that speed,
+    so that ``dte`` = V̂_ms(Ω)·X as in ``gf.run`` at Ω (speed-dependent bearings, issue #18)."""
+    from types import SimpleNamespace
+
+    from ..system import speed as speed_module
+    from ..system.mean import mean_system
+
+    out = []
+    for v in speeds:
+        sys_at = speed_module.at_speed(b.system, float(v)) if v == b.system.reference_speed else \
+            speed_module.copy_at_speed(b.system, float(v))  # not memoised: one per branch point
+        ms = mean_system(sys_at)
+        out.append(SimpleNamespace(system=b.system, basis=b.basis, dte_offset=ms.mesh_vectors @ b.mean.static,
+                                   dte_vectors=ms.mesh_vectors @ b.basis,
+                                   mean=SimpleNamespace(static=b.mean.static, excitations=ms.excitations)))
+    return out
 
 
 def _sf(x: np.ndarray) -> np.ndarray:

@@ -141,8 +141,10 @@ def _check_solutions(slv, problems, sols) -> None:
                               f"expected {p.force.shape} (dofs × samples of the problem)")
 
 
-def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options: dict) -> xr.Dataset:
-    """Assemble the run dataset (contract names) from solutions at ``speeds``."""
+def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options: dict,
+                    per: list | None = None) -> xr.Dataset:
+    """Assemble the run dataset (contract names) from solutions at ``speeds``; ``per``: what each speed's
+    solution is expressed in (default ``b.for_speed``; a continuation keeps one basis, issue #18)."""
     from .. import __version__
 
     system = b.system
@@ -150,7 +152,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     exc = ms.excitations
     N = exc.angle.size
     # per speed: the same reduced system, unless speed-dependent bearings change its modes (issue #18)
-    per = [b.for_speed(float(v)) for v in speeds]
+    per = [b.for_speed(float(v)) for v in speeds] if per is None else per
     delta = [s.response for s in sols]  # (m, N) per speed, not stacked (memory, issue 17)
     dte = np.stack([r.dte_offset[:, None] + r.dte_vectors @ d for r, d in zip(per, delta)])  # (P, S, N)
     te_app = weighted_approach(per, delta)  # stiffness-weighted approach (issue 13 item 4)

@@ -168,11 +168,13 @@ class HarmonicBalance(PeriodicSolver):
 
     def follow_branch(self, problem: ParametricProblem, frequency_range: tuple[float, float],
                       force2: np.ndarray | None = None, damping1: np.ndarray | None = None,
-                      **options: Any) -> dict[str, Any]:
+                      variation: Any = None, **options: Any) -> dict[str, Any]:
         """The branch hook of ``gf.continuation``: orbits from Ω_a to Ω_b [rad/s] (Ω = 2π/T).
 
         The problem's force is f + Ω² ``force2`` (inertial terms; None: f), its velocity matrix
-        C + Ω ``damping1`` (gyroscopic, eq. G2; None: C), so ∂R/∂Ω carries both. Returns
+        C + Ω ``damping1`` (gyroscopic, eq. G2; None: C), so ∂R/∂Ω carries both; ``variation``: the
+        speed-dependent bearings and external loads (:class:`~..analysis.continuation_speed.BranchVariation`,
+        issue #18), whose ∂/∂Ω enters ∂R/∂Ω too. Returns
         ``omega`` (P,), ``solutions`` (P Solutions), ``bifurcation`` (P str), ``status``,
         ``dlambda_ds`` and the validated ``options``.
         """
@@ -186,6 +188,8 @@ class HarmonicBalance(PeriodicSolver):
                 raise InputError(f"damping1 must be a finite {p.n_dof} × {p.n_dof} matrix, got shape {C1.shape}",
                                  "damping1")
             sys.damping1 = C1
+        if variation is not None:
+            sys.variation = variation
         return {**follow(sys, Wa, Wb, o), "options": o}
 
 

@@ -46,24 +46,27 @@ class KrylovJacobian:
         self.Q, self.n = b.Q, sys.n
         self.size = sys.size
         self.C = sys.damping(Om) if hasattr(sys, "damping") else L.C  # C(Ω) (gyroscopic part included)
+        # K_0(Ω), M(Ω) with speed-dependent bearings (issue #18); the problem's K_0, M otherwise
+        self.K0 = sys.stiffness(Om) if hasattr(sys, "stiffness") else L.K0
+        self.M = sys.mass(Om) if hasattr(sys, "mass") else L.M
         self.banded = None
         if getattr(sys, "preconditioner", "mean") == "banded":  # mesh-order bands (hbm_precond.py)
-            self.banded = MeshBandedPreconditioner(Kt, L.K0, self.C, L.M, Om, b.H, mesh_orders(sys.problem, b.H),
+            self.banded = MeshBandedPreconditioner(Kt, self.K0, self.C, self.M, Om, b.H, mesh_orders(sys.problem, b.H),
                                                    int(getattr(sys, "bands", 2)), self.matvec)
         else:
-            Kbar = L.K0 + Kt.mean(axis=0)
+            Kbar = self.K0 + Kt.mean(axis=0)
             h = np.arange(b.H + 1)[:, None, None] * Om
-            self._inv = np.linalg.inv(Kbar[None] - h**2 * L.M[None] + 1j * h * self.C[None])  # (H+1, n, n)
+            self._inv = np.linalg.inv(Kbar[None] - h**2 * self.M[None] + 1j * h * self.C[None])  # (H+1, n, n)
         self.operator = spla.LinearOperator((self.size, self.size), matvec=self.matvec, dtype=float)
         self.preconditioner = spla.LinearOperator((self.size, self.size), matvec=self.precondition, dtype=float)
 
     def matvec(self, v: np.ndarray) -> np.ndarray:
         """J v (exact AFT Jacobian–vector product)."""
-        b, L = self.sys.basis, self.sys.law
+        b = self.sys.basis
         V = np.asarray(v, dtype=float).reshape(self.Q, self.n)
         x = b.to_time(V)  # (n, N)
         y = np.matmul(self.Kt, x.T[:, :, None])[..., 0].T  # K_t(t_j) x_j, (n, N)
-        return (b.apply_dynamic(L.K0, self.C, L.M, self.Om, V) + b.to_freq(y)).ravel()
+        return (b.apply_dynamic(self.K0, self.C, self.M, self.Om, V) + b.to_freq(y)).ravel()
 
     def precondition(self, r: np.ndarray) -> np.ndarray:
         """The block-diagonal (mean-tangent) inverse applied to r, or the mesh-order banded one."""

@@ -36,6 +36,9 @@ class HBSystem:
     #: Krylov preconditioner: "mean" (block-diagonal, mean tangent) or "banded" (mesh-order bands, hbm_precond)
     preconditioner: str = "mean"
     bands: int = 2  # "banded": tangent coefficients ĉ_{kg}, |k| ≤ bands, per mesh order g
+    #: speed-dependent terms beside Ω² f_2 and Ω C_1 (issue #18: bearings, [[excitations]]): an object with
+    #: ``at(Ω)`` and ``derivative(Ω)`` returning ΔK, ΔC, ΔM (n, n) and Δf (n, N) (continuation_speed.py), or None
+    variation: Any = None
     law: ForceLaw = field(init=False)
     basis: Basis = field(init=False)
 
@@ -57,11 +60,32 @@ class HBSystem:
         return 2 * np.pi / period
 
     def forcing(self, Om: float) -> np.ndarray:
-        return self._F0 if self._F2 is None else self._F0 + Om**2 * self._F2
+        F = self._F0 if self._F2 is None else self._F0 + Om**2 * self._F2
+        return F if self.variation is None else F + self._var_freq(Om)
+
+    def _var_freq(self, Om: float) -> np.ndarray:
+        """Fourier coefficients of the variation's Δf at Ω (memoised for the last Ω)."""
+        if getattr(self, "_vf_at", None) != Om:
+            self._vf_at, self._vf = Om, self.basis.to_freq(self.variation.at(Om).f)
+        return self._vf
 
     def damping(self, Om: float) -> np.ndarray:
-        """C(Ω) = C + Ω C_1 (the problem's damping when ``damping1`` is None)."""
-        return self.law.C if self.damping1 is None else self.law.C + Om * self.damping1
+        """C(Ω) = C + Ω C_1 (+ ΔC(Ω)); the problem's damping when ``damping1`` and ``variation`` are None."""
+        C = self.law.C if self.damping1 is None else self.law.C + Om * self.damping1
+        return C if self.variation is None else C + self.variation.at(Om).C
+
+    def stiffness(self, Om: float) -> np.ndarray:
+        """K_0(Ω) = K_0 + ΔK(Ω) (K_0 without a variation)."""
+        return self.law.K0 if self.variation is None else self.law.K0 + self.variation.at(Om).K
+
+    def mass(self, Om: float) -> np.ndarray:
+        """M(Ω) = M + ΔM(Ω) (M without a variation)."""
+        return self.law.M if self.variation is None else self.law.M + self.variation.at(Om).M
+
+    def force_samples(self, Om: float) -> np.ndarray:
+        """f(Ω) at the N samples (n, N): f_0 + Ω² f_2 + Δf(Ω)."""
+        f = self.law.force if self.force2 is None else self.law.force + Om**2 * self.force2
+        return f if self.variation is None else f + self.variation.at(Om).f
 
     def force_scale(self, Om: float) -> float:
         return float(max(np.linalg.norm(self.forcing(Om)), 1e-300))
@@ -71,19 +95,28 @@ class HBSystem:
         Xq = X.reshape(self.basis.Q, self.n)
         x = self.basis.to_time(Xq)
         F, Kt = self.law.evaluate(x, eps)
-        L = self.law
-        LX = self.basis.apply_dynamic(L.K0, self.damping(Om), L.M, Om, Xq)
+        LX = self.basis.apply_dynamic(self.stiffness(Om), self.damping(Om), self.mass(Om), Om, Xq)
         R = (LX + self.basis.to_freq(F) - self.forcing(Om)).ravel()
         return R, Kt
 
     def jacobian(self, Kt: np.ndarray, Om: float) -> np.ndarray:
         J = self.basis.tangent_matrix(Kt)
-        self.basis.add_dynamic(J, self.law.K0, self.damping(Om), self.law.M, Om)
+        self.basis.add_dynamic(J, self.stiffness(Om), self.damping(Om), self.mass(Om), Om)
         return J.reshape(self.size, self.size)
 
     def d_omega(self, X: np.ndarray, Om: float) -> np.ndarray:
-        """∂R/∂Ω (Q·n,); with C(Ω) = C + Ω C_1, ∂(hΩ C(Ω))/∂Ω = h (C + 2Ω C_1)."""
+        """∂R/∂Ω (Q·n,); with C(Ω) = C + Ω C_1, ∂(hΩ C(Ω))/∂Ω = h (C + 2Ω C_1). With a variation,
+        Λ is linear in (K, C, M): ∂Λ/∂Ω X = Λ_Ω(C(Ω), M(Ω)) X + Λ(K', C_1 + ΔC', ΔM'; Ω) X, and −Δf'."""
         L = self.law
+        if self.variation is not None:
+            d = self.variation.derivative(Om)
+            Xq = X.reshape(self.basis.Q, self.n)
+            C1 = d.C if self.damping1 is None else d.C + self.damping1
+            out = (self.basis.apply_dynamic_derivative(self.damping(Om), self.mass(Om), Om, Xq)
+                   + self.basis.apply_dynamic(d.K, C1, d.M, Om, Xq) - self.basis.to_freq(d.f)).ravel()
+            if self._F2 is not None:
+                out -= 2 * Om * self._F2.ravel()
+            return out
         Cd = L.C if self.damping1 is None else L.C + 2 * Om * self.damping1
         out = self.basis.apply_dynamic_derivative(Cd, L.M, Om, X.reshape(self.basis.Q, self.n)).ravel()
         if self._F2 is not None:
@@ -167,7 +200,8 @@ class HBSystem:
 
     def floquet(self, Kt: np.ndarray, Om: float, substeps: int = 1):  # noqa: ANN201
         """Floquet multipliers of the system linearised on the orbit (active pattern per sample)."""
-        return floquet_samples(self.law.M, self.damping(Om), self.law.K0[None] + Kt, 2 * np.pi / Om, substeps)
+        return floquet_samples(self.mass(Om), self.damping(Om), self.stiffness(Om)[None] + Kt, 2 * np.pi / Om,
+                               substeps)
 
     def truncation(self, X: np.ndarray, Om: float, Kt: np.ndarray) -> dict[str, float]:
         """Residual of the orbit on harmonics H+1..2H (capped at (N−1)/2) and the response change it implies.
@@ -183,11 +217,11 @@ class HBSystem:
         b2 = Basis(H2, N)
         x = self.response(X)
         F, _ = self.law.evaluate(x)
-        f = self.law.force if self.force2 is None else self.law.force + Om**2 * self.force2
+        f = self.force_samples(Om)
         R2 = b2.to_freq(F - f)  # (Q2, n): the linear part has no component above H
         hi = b2.harmonic_of_row() > H
         res = float(np.linalg.norm(R2[hi]) / self.force_scale(Om))
-        K0, C, M = self.law.K0 + Kt.mean(axis=0), self.damping(Om), self.law.M
+        K0, C, M = self.stiffness(Om) + Kt.mean(axis=0), self.damping(Om), self.mass(Om)
         idx = np.nonzero(hi)[0]
         corr = []
         for h in range(H + 1, H2 + 1):  # one 2n × 2n block per harmonic (Λ_t is block diagonal)

@@ -46,6 +46,13 @@ def at_speed(system, speed: float):
     return system.memo(("at_speed", float(speed)), lambda: _at_speed(system, float(speed)))
 
 
+def copy_at_speed(system, speed: float):
+    """As :func:`at_speed`, not memoised on ``system`` (for one-off speeds, e.g. continuation points)."""
+    if not system.speed_elements or speed == system.reference_speed:
+        return system
+    return _at_speed(system, float(speed))
+
+
 def _at_speed(system, speed: float):
     M, K, C = system.mass.copy(), system.structural_stiffness.copy(), system.structural_damping.copy()
     for inst, idx, ratio in system.speed_elements:
