@@ -14,9 +14,12 @@ themselves, by their attributes only (ROSS is not imported here, nor a dependenc
   become gears known by their base circles (driving gear = gearframe ``pinion``), and the
   mesh a ``constant`` stiffness ``mesh.stiffness`` on the line of centres at
   ``orientation_angle``;
-- ROSS models carry no load: ``torque`` (default: a 1 kN normal mesh load on the driving
+- ROSS models carry no load: ``torque`` (> 0; default: a 1 kN normal mesh load on the driving
   gear's base circle) sets the quasi-static state; with a constant mesh stiffness the modes
-  do not depend on it.
+  do not depend on it. ROSS's "driving" rotor is its speed reference (the driven one turns at
+  −gear_ratio × its speed), whatever drives physically (in Rao's turbo-alternator the turbine
+  does); the torque on it, in the positive sense of rotation, loads the flank whose line of
+  action is that of ROSS's ``coupling_matrix`` (checked in tests/io/test_ross_driving.py).
 
 Refused, naming the attribute: nested MultiRotors (more than two shafts), time-varying mesh
 stiffness (``GearElementTVMS`` with ``update_mesh_stiffness``, ``square_varying_stiffness``),
@@ -108,6 +111,9 @@ def from_ross_object(obj: Any, name: str | None = None, torque: float | None = N
     object; ``torque`` [N·m] on the driving shaft (MultiRotor only; default: 1 kN mesh load)."""
     where = type(obj).__name__
     name = name or (getattr(obj, "tag", None) or "ross-rotor").replace(" ", "-").lower()
+    if torque is not None and not float(torque) > 0:  # a torque ≤ 0 would unload ROSS's flank (issue #18 s4)
+        raise InputError(f"torque must be > 0 N·m (it drives the driving rotor in ROSS's sense of rotation, loading "
+                         f"the flank of ROSS's line of action), got {torque!r}", "torque")
     rotors = getattr(obj, "rotors", None)
     if rotors is None or not hasattr(obj, "mesh"):
         part, gears = _shaft_model(obj, "rotor", where)

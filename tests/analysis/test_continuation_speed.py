@@ -118,3 +118,23 @@ def test_branch_points_equal_fixed_speed_hbm_solves(monkeypatch):
     monkeypatch.setattr(cont_module, "BranchVariation", lambda b: BranchVariation(b, with_elements=False))
     frozen = gf.continuation(m, speed=(254.0, 253.0), **opts)
     assert np.abs(frozen.dte.values[0] - run.dte.values[-1]).max() > 1e-6 * peak
+
+
+def test_branch_with_excitations_equals_run_on_a_reduced_basis():
+    """Constant bearings, unbalance + torque ripple, 12 modes: one basis at every speed, so the branch points
+    equal gf.run(solver="hbm") to 1e-8 (before session 4 the branch left the loads out: > 1e-3 off)."""
+    raw = _raw()
+    raw["bearings"] = [{"shaft": e["shaft"], "node": e["node"], "radial_stiffness": "4e8 N/m", "kzz": e["kzz"]}
+                       for e in raw.pop("elements")]
+    m = gf.load(raw)
+    opts = dict(modes=12, harmonics=6, tolerance=1e-12, stability=False)
+    br = gf.continuation(m, speed=(250.0, 256.0), **opts)
+    assert br.attrs["status"] == "reached the end of the range" and br.sizes["point"] >= 3
+    sp = br.speed.values[[0, -1]]
+    run = gf.run(m, sp, solver="hbm", **opts)
+    at = br.sel(point=[0, br.sizes["point"] - 1])
+    peak = float(np.abs(run.dte.values).max())
+    assert np.abs(at.dte.values - run.dte.values).max() < 1e-8 * peak
+    raw.pop("excitations")
+    bare = gf.run(gf.load(raw), sp[-1:], solver="hbm", **opts)
+    assert abs(float(bare.sf_te.values[0, 0]) - float(run.sf_te.values[-1, 0])) > 1e-3 * float(run.sf_te.values[-1, 0])
