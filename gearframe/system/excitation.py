@@ -179,6 +179,16 @@ def _nominal(me, th: np.ndarray, blocks: list[slice], vectors: bool = True) -> t
     return float(ksum.mean()), (kv / w if w > 0 else np.zeros(12))
 
 
+def nominal_terms(system, me, th: np.ndarray, blocks: list[slice], vectors: bool) -> tuple[float, np.ndarray]:
+    """:func:`_nominal` memoised on ``system`` and shared with its copies at other speeds (geometry only:
+    speed-dependent bearings do not change it, issue #18 session 4)."""
+    from .speed import shared_memo
+
+    th = np.ascontiguousarray(th, dtype=float)
+    key = ("nominal", me.name, bool(vectors), th.shape, th.tobytes(), tuple((b.start, b.stop) for b in blocks))
+    return shared_memo(system, key, lambda: _nominal(me, th, blocks, vectors=vectors))
+
+
 def _stages(system, angles: list[np.ndarray], cells: bool = True, block: int | None = None
             ) -> list[MeshExcitation]:
     """The quasi-static contact analysis of each mesh at its driver angles ``angles[s]`` (§3.3).
@@ -194,7 +204,7 @@ def _stages(system, angles: list[np.ndarray], cells: bool = True, block: int | N
     # nominal mean mesh terms (geometry only) for the supports of the other stages
     nominal = []
     for me, th, bl in zip(system.meshes, ths, blocks):
-        km_nom, v_nom = _nominal(me, th, bl, vectors=cells)
+        km_nom, v_nom = nominal_terms(system, me, th, bl, cells)
         nominal.append((km_nom, _expand(v_nom, me.dofs, n)))
     F0 = static_load(system)
     out = []

@@ -61,3 +61,23 @@ def test_copies_do_not_leak_into_other_models():
         return r.mean.excitations.meshes[0].cell_vectors.shape[1]
 
     assert cells(b2.for_speed(700.0)) == cells(b2) != cells(b.for_speed(700.0)) == cells(b)
+
+
+def test_nominal_mesh_terms_computed_once_and_contact_not_shared(monkeypatch):
+    """Session 4: the nominal mean mesh terms (geometry only, the other stages' supports) are computed once for
+    all speeds. The stage's contact analysis is not shared, because it does depend on the bearings: between
+    100 and 1000 rad/s Σ k H and the TE under load stay (full-face contact, mesh force fixed by statics) but
+    the supports tilt the pair differently, so the cell deflections (min/max, the contact-loss flags) move."""
+    from gearframe.system import excitation as exc_module
+
+    calls = []
+    real = exc_module._nominal
+    monkeypatch.setattr(exc_module, "_nominal", lambda *a, **k: calls.append(1) or real(*a, **k))
+    b = reduced_system(gf.load(_raw()), modes=10)
+    r1, r2 = b.for_speed(300.0), b.for_speed(1000.0)
+    assert len(calls) == 1  # one mesh, three systems
+    e0, e2 = b.mean.excitations.meshes[0], r2.mean.excitations.meshes[0]
+    assert r1.mean.excitations.meshes[0] is not e0
+    np.testing.assert_allclose(e2.mesh_stiffness, e0.mesh_stiffness, rtol=1e-12)
+    np.testing.assert_allclose(e2.te_under_load, e0.te_under_load, rtol=1e-9)
+    assert np.abs(e2.max_deflection - e0.max_deflection).max() > 1e-3 * np.abs(e0.max_deflection).max()
