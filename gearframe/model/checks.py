@@ -192,6 +192,10 @@ def _check_supports(spec) -> None:
         if not c.torsional_stiffness > 0:
             raise InputError("a coupling of 0 N*m/rad leaves its inertia unconnected (a free rotation); give "
                              "the coupling's stiffness, or remove the coupling", f"couplings[{i}].torsional_stiffness")
+    if spec.meshes and spec.operation.torque < 0:  # issue #18 s4: was "the time-averaged system is singular"
+        raise InputError(f"the torque is {spec.operation.torque:g} N*m: a negative torque would load the coast flanks, "
+                         "which the mesh model has no cells for; give the torque > 0 and the sense of rotation "
+                         "with [operation] rotation", "operation.torque")
     if spec.meshes and spec.operation.torque == 0:
         raise InputError("the transmitted torque is 0 N*m: the quasi-static contact (and the mean mesh stiffness) "
                          "needs a load", "operation.torque")

@@ -117,3 +117,15 @@ def test_ross_driven_node_unbalance_is_solved_at_the_driving_frequency(system):
 def test_non_positive_torque_refused():
     with pytest.raises(gf.InputError, match="torque"):
         from_ross(_objects(), torque=-100.0)
+
+
+def test_negative_model_torque_is_an_input_error_naming_the_field():
+    """Before session 4 a negative [operation] torque failed in the static analysis with "the time-averaged
+    system is singular" (the drive-flank cells all apart)."""
+    import copy
+
+    raw = copy.deepcopy(gf.load("single_stage_spur").raw)
+    raw["operation"]["torque"] = "-1500 N*m"
+    with pytest.raises(gf.InputError, match=r"operation\.torque") as err:
+        gf.load(raw)
+    assert "coast" in str(err.value)
