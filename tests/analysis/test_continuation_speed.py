@@ -138,3 +138,26 @@ def test_branch_with_excitations_equals_run_on_a_reduced_basis():
     raw.pop("excitations")
     bare = gf.run(gf.load(raw), sp[-1:], solver="hbm", **opts)
     assert abs(float(bare.sf_te.values[0, 0]) - float(run.sf_te.values[-1, 0])) > 1e-3 * float(run.sf_te.values[-1, 0])
+
+
+def test_krylov_jacobian_carries_the_variation():
+    """The matrix-free Jacobian product (Newton–Krylov path) and its mean-tangent preconditioner use K_0(Ω), M(Ω),
+    C(Ω) with the bearings' terms: J v equals the dense Jacobian's product to 1e-12; the bare one is > 1e-3 off."""
+    from gearframe.solvers.hbm_krylov import KrylovJacobian
+
+    b = reduced_system(gf.load(_raw()), modes=12, contact=True)
+    sys = _hb_system(b)
+    sys.variation = BranchVariation(b)
+    Om = 330.0 / b.period_revs
+    X = sys.linear_start(Om)
+    _, Kt = sys.residual(X, Om)
+    v = np.random.default_rng(2).standard_normal(sys.size)
+    dense = sys.jacobian(Kt, Om) @ v
+    kj = KrylovJacobian(sys, Kt, Om)
+    assert np.linalg.norm(kj.matvec(v) - dense) < 1e-12 * np.linalg.norm(dense)
+    bare = _hb_system(b)
+    assert np.linalg.norm(KrylovJacobian(bare, Kt, Om).matvec(v) - dense) > 1e-3 * np.linalg.norm(dense)
+    # the preconditioner inverts the mean-tangent blocks of the same operator: exact for a constant tangent
+    Km = np.broadcast_to(Kt.mean(axis=0), Kt.shape).copy()
+    km = KrylovJacobian(sys, Km, Om)
+    assert np.linalg.norm(km.precondition(km.matvec(v)) - v) < 1e-8 * np.linalg.norm(v)
