@@ -111,9 +111,7 @@ def point_views(b, speeds: np.ndarray) -> list:
 
     out = []
     for v in speeds:
-        sys_at = speed_module.at_speed(b.system, float(v)) if v == b.system.reference_speed else \
-            speed_module.copy_at_speed(b.system, float(v))  # not memoised: one per branch point
-        ms = mean_system(sys_at)
+        ms = mean_system(speed_module.copy_at_speed(b.system, float(v)))  # not memoised: one per branch point
         out.append(SimpleNamespace(system=b.system, basis=b.basis, dte_offset=ms.mesh_vectors @ b.mean.static,
                                    dte_vectors=ms.mesh_vectors @ b.basis,
                                    mean=SimpleNamespace(static=b.mean.static, excitations=ms.excitations)))
