@@ -120,6 +120,7 @@ def test_branch_points_equal_fixed_speed_hbm_solves(monkeypatch):
     assert np.abs(frozen.dte.values[0] - run.dte.values[-1]).max() > 1e-6 * peak
 
 
+@pytest.mark.slow
 def test_branch_with_excitations_equals_run_on_a_reduced_basis():
     """Constant bearings, unbalance + torque ripple, 12 modes: one basis at every speed, so the branch points
     equal gf.run(solver="hbm") to 1e-8 (before session 4 the branch left the loads out: > 1e-3 off)."""
