@@ -96,7 +96,9 @@ def _solver(model, solver: Any, solver_opts: Mapping[str, Any], own_options: boo
     validate = getattr(cls, "validate_parameters", None)
     if validate is not None:
         try:
-            base = model.spec.solver.options() if own_options else {}
+            from ..analysis.options import model_solver_options  # the one splitter's rule, no warning here
+
+            base = model_solver_options(model, cls, warn=False) if own_options else {}
             validate({**base, **dict(solver_opts)}, f"solver {name}")
         except InputError:
             raise
