@@ -74,6 +74,11 @@ def _warn_flags(ds: xr.Dataset, slv) -> None:
         s = ", ".join(f"{x:.4g}" for x in v[:6])
         return s + (f", … ({v.size} in all)" if v.size > 6 else "")
 
+    if "solver_fallback_speeds" in ds.attrs:
+        again = np.isin(ds.speed.values, ds.attrs["solver_fallback_speeds"])
+        warnings.warn(f"{ds.attrs['solver']} did not converge with its options at {speeds(again)} rad/s and solved "
+                      f"them again with {ds.attrs['solver_fallback']} (attrs 'solver_fallback_speeds')",
+                      SolverWarning, stacklevel=3)
     bad = ~ds.converged.values
     if bad.any():
         hint = f"; {slv.convergence_hint}" if slv.convergence_hint else ""
@@ -233,4 +238,8 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "base_period_revolutions": float(b.base_period_revolutions),
         },
     )
+    fell_back = [(float(v), str(s.info["fallback"])) for v, s in zip(speeds, sols) if (s.info or {}).get("fallback")]
+    if fell_back:  # the solver solved these speeds again another way (e.g. the ISM with Anderson mixing)
+        ds.attrs.update(solver_fallback="; ".join(sorted({f for _, f in fell_back})),
+                        solver_fallback_speeds=np.array([v for v, _ in fell_back]))
     return describe(ds.assign(total_te(ds)))

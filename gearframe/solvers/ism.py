@@ -59,6 +59,8 @@ from ..plugins.base import Param, Solution
 from .common import PeriodicSolver, check_problem, contact_info
 from .coupled_transfer import CoupledTransfer, modal_damping_matrices
 from .floquet import floquet_batch
+from .ism_fallback import anderson_step as _anderson
+from .ism_fallback import non_contracting, retry_with_anderson
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
 from .spectral import (
@@ -76,17 +78,6 @@ from .state_modes import StateSpaceTransfer, state_modes
 _COUPLED_BYTES = 2.56e8
 #: an iterate whose mean square grows by this factor over the initial one is divergent
 _DIVERGENCE = 1e8
-
-
-def _anderson(x: np.ndarray, g: np.ndarray, hist: list[tuple[np.ndarray, np.ndarray]], beta: float) -> np.ndarray:
-    """One Anderson (type II) mixing step on real vectors x, g = G(x); ``hist`` holds (x, f=g−x)."""
-    f = g - x
-    if not hist:
-        return x + beta * f
-    dX = np.stack([x - h[0] for h in hist], axis=1)
-    dF = np.stack([f - h[1] for h in hist], axis=1)
-    gamma, *_ = np.linalg.lstsq(dF, f, rcond=1e-12)
-    return x + beta * f - (dX + beta * dF) @ gamma
 
 
 def _threads(requested: int, n_problems: int, samples: int = 0) -> int:
@@ -199,6 +190,7 @@ class IterativeSpectralMethod(PeriodicSolver):
         "n_f": Param(None, 0.0, "f_max = n_f × max mesh frequency (§4.3; the paper uses 10) [-]; 0 (default): no cut, every harmonic the samples resolve", minimum=0.0),
         "max_iterations": Param(None, 200, "maximum number of iterations", kind="int", minimum=1),
         "acceleration": Param(None, "none", "'none' (relaxation, eq. 27–28) or 'anderson' mixing on the same fixed point", kind="str", choices=("none", "anderson")),
+        "fallback": Param(None, "anderson", "'anderson': a speed whose relaxed iteration diverges or stops contracting is solved again with Anderson mixing (ism_fallback.py); 'none': reported as not converged", kind="str", choices=("anderson", "none")),
         "anderson_memory": Param(None, 8, "number of previous iterates Anderson mixing uses", kind="int", minimum=1),
         "product": Param(None, "fft", "products of convolution by 'fft' (zero-padded, default: faster, see benchmarks) or 'convolution' (eq. 32 sums)", kind="str", choices=("convolution", "fft")),
         "criterion": Param(None, "energy+spectrum", "'energy' (eq. 29 only) or 'energy+spectrum' (also the relative change of the spectra)", kind="str", choices=("energy", "energy+spectrum")),
@@ -240,7 +232,8 @@ class IterativeSpectralMethod(PeriodicSolver):
     def _run(self, problems: list[ParametricProblem], **o: Any) -> list[Solution]:
         # an undamped resonance (T_α = ∞) or a divergent iterate overflows: reported as divergent
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            return self._iterate(problems, **o)
+            sols = self._iterate(problems, **o)
+        return retry_with_anderson(self, problems, sols, o)  # where relaxation fails (ism_fallback.py)
 
     def _iterate(self, problems: list[ParametricProblem], **o: Any) -> list[Solution]:
         p0 = problems[0]
@@ -367,6 +360,7 @@ class IterativeSpectralMethod(PeriodicSolver):
                 residuals[pi].append(float(res[j]))
                 iterations[pi] = it
             bad = ~np.isfinite(res) | (EX_new.sum(axis=1) > _DIVERGENCE * np.maximum(E0[idx], 1e-300))
+            bad |= non_contracting(residuals, idx, o) & ~(res < tol)
             done = res < tol
             converged[idx[done & ~bad]] = True
             diverged[idx[bad]] = True

@@ -26,8 +26,9 @@ HARD = dict(ratio=0.5, eps=0.4, zeta=0.01, force_h=(1, 2))
 def test_plain_iteration_fails_anderson_converges() -> None:
     p = mathieu(**HARD)
     ref = hill_response(p, 40)
-    plain = get("ism").solve(p, relaxation=0.0, energy_threshold=0)
-    relaxed = get("ism").solve(p, relaxation=0.2, energy_threshold=0)
+    # fallback="none": the relaxed iteration itself (the default retries it with Anderson, ism_fallback.py)
+    plain = get("ism").solve(p, relaxation=0.0, energy_threshold=0, fallback="none")
+    relaxed = get("ism").solve(p, relaxation=0.2, energy_threshold=0, fallback="none")
     acc = get("ism").solve(p, relaxation=0.0, energy_threshold=0, acceleration="anderson", tolerance=1e-10)
     assert not plain.converged and not relaxed.converged
     assert max(plain.residuals[-20:]) > 0.1  # oscillating remainder, not a slow convergence
@@ -37,14 +38,14 @@ def test_plain_iteration_fails_anderson_converges() -> None:
 
 
 def test_nonconvergence_reported() -> None:
-    sol = get("ism").solve(ltp3(), max_iterations=2, energy_threshold=0, tolerance=1e-12)
+    sol = get("ism").solve(ltp3(), max_iterations=2, energy_threshold=0, tolerance=1e-12, fallback="none")
     assert sol.converged is False and sol.iterations == 2
     assert len(sol.residuals) == 2 and sol.residuals[-1] > 1e-12
 
 
 def test_divergence_in_unstable_zone_flags_instability() -> None:
     # second tongue (Ω = ω0, ε = 0.4, ζ = 0.5 %): unstable, and the iteration diverges there
-    sol = get("ism").solve(mathieu(1.0, 0.4, 0.005), relaxation=0.0, energy_threshold=0)
+    sol = get("ism").solve(mathieu(1.0, 0.4, 0.005), relaxation=0.0, energy_threshold=0, fallback="none")
     assert not sol.converged and sol.stable is False
     assert sol.info["diverged"] is True and sol.info["instability"] is True
     assert sol.info["spectral_radius"] > 1.05
