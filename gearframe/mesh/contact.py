@@ -16,10 +16,11 @@ give the linearised excitations of eq. 18–20: Σ k H (mesh stiffness),
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 
-__all__ = ["ContactSolution", "solve_contact", "gaps_from_deviation", "contact_index"]
+__all__ = ["ContactSolution", "solve_contact", "gaps_from_deviation", "contact_index", "active_set"]
 
 
 @dataclass
@@ -57,6 +58,94 @@ def gaps_from_deviation(e: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, 
     e_star = np.where(np.isfinite(e_star), e_star, 0.0)
     gap = np.where(active, e_star[:, None] - e, 0.0)
     return gap, e_star
+
+
+class Cells(Protocol):
+    """The cell terms of one contact problem, as :func:`active_set` uses them (per gathered positions)."""
+
+    def gather(self, idx: np.ndarray) -> Any:
+        """The arrays of positions ``idx`` (gathered once per iteration)."""
+
+    def stiffness(self, g: Any, w: np.ndarray) -> np.ndarray:
+        """Σ_i w_i V_i V_iᵀ (p, n, n) for weights w = k H (p, C), eq. 5 and 9."""
+
+    def load(self, g: Any, wd: np.ndarray) -> np.ndarray:
+        """The load plus Σ_i w_i δe_i V_i (p, n) for wd = k H δe (p, C), eq. 10."""
+
+    def state(self, q: np.ndarray) -> np.ndarray:
+        """What the approaches are computed from: q itself, or fewer numbers (p, m)."""
+
+    def approach(self, g: Any, s: np.ndarray) -> np.ndarray:
+        """V_i·q (p, C) from the states s (p, m)."""
+
+
+def active_set(cells: Cells, support_stiffness: np.ndarray, k: np.ndarray, d: np.ndarray, m: int,
+               max_iterations: int = 50, regularization: float = 1e-12) -> tuple[np.ndarray, np.ndarray, int, bool]:
+    """The active-set fixed point of eq. 4–5 and 9–10, shared by :func:`solve_contact` and
+    :func:`~.contact_affine.solve_contact_affine`; returns (states (P, m), H (P, C), iterations, converged).
+
+    Started from every potentially active cell (k > 0); each iteration solves the unconverged
+    positions with the current H (an empty position keeps its smallest-gap cell; dofs held by
+    nothing get ``regularization`` × the largest diagonal term), then sets H = (Δ > 0); a
+    position is done when its H no longer changes.
+    """
+    Ks = np.asarray(support_stiffness, dtype=float)
+    n = Ks.shape[0]
+    ii = np.arange(n)
+    possible = k > 0
+    H = possible.copy()
+    s = np.zeros((k.shape[0], m))
+    todo = np.ones(k.shape[0], dtype=bool)
+    it = 0
+    converged = False
+    while it < max_iterations:
+        it += 1
+        idx = np.nonzero(todo)[0]
+        # guarantee at least one contact: keep the smallest-gap cell of empty positions
+        empty = ~H[idx].any(axis=1) & possible[idx].any(axis=1)
+        if empty.any():
+            rows = idx[empty]
+            H[rows, np.argmin(np.where(possible[rows], d[rows], np.inf), axis=1)] = True
+        w = k[idx] * H[idx]  # (p, C)
+        g = cells.gather(idx)
+        A = Ks + cells.stiffness(g, w)
+        dg = A[:, ii, ii]
+        scale = regularization * np.abs(dg).max(axis=1, keepdims=True)
+        A[:, ii, ii] = dg + np.where(np.abs(dg) <= scale, scale, 0.0)  # only dofs held by nothing
+        qi = np.linalg.solve(A, cells.load(g, w * d[idx])[..., None])[..., 0]
+        s[idx] = si = cells.state(qi)
+        Hn = (cells.approach(g, si) - d[idx] > 0) & possible[idx]
+        changed = (Hn != H[idx]).any(axis=1)
+        H[idx] = Hn
+        todo[idx[~changed]] = False
+        if not todo.any():
+            converged = True
+            break
+    return s, H, it, converged
+
+
+@dataclass
+class _FullCells:
+    """The 12 components of every V_i (P, C, 12)."""
+
+    V: np.ndarray
+    F: np.ndarray
+
+    def gather(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return self.V[idx], self.F[idx]
+
+    def stiffness(self, g: tuple, w: np.ndarray) -> np.ndarray:
+        Vi = g[0]
+        return np.matmul((Vi * w[..., None]).transpose(0, 2, 1), Vi)  # batched gemm, not einsum
+
+    def load(self, g: tuple, wd: np.ndarray) -> np.ndarray:
+        return g[1] + np.matmul(wd[:, None, :], g[0])[:, 0]
+
+    def state(self, q: np.ndarray) -> np.ndarray:
+        return q
+
+    def approach(self, g: tuple, s: np.ndarray) -> np.ndarray:
+        return np.matmul(g[0], s[..., None])[..., 0]
 
 
 def solve_contact(
@@ -97,45 +186,11 @@ def solve_contact(
     k = np.asarray(k, dtype=float)
     d = np.asarray(gap, dtype=float)
     P, C, n = V.shape
-    Ks = np.asarray(support_stiffness, dtype=float)
     F = np.broadcast_to(np.asarray(load, dtype=float), (P, n))
-    possible = k > 0
-    H = possible.copy()
-    q = np.zeros((P, n))
-    todo = np.ones(P, dtype=bool)
-    it = 0
-    converged = False
-    while it < max_iterations:
-        it += 1
-        idx = np.nonzero(todo)[0]
-        # guarantee at least one contact: keep the smallest-gap cell of empty positions
-        empty = ~H[idx].any(axis=1) & possible[idx].any(axis=1)
-        if empty.any():
-            rows = idx[empty]
-            dd = np.where(possible[rows], d[rows], np.inf)
-            H[rows, np.argmin(dd, axis=1)] = True
-        w = k[idx] * H[idx]  # (p, C)
-        Vi = V[idx]
-        WV = Vi * w[..., None]
-        A = Ks + np.matmul(WV.transpose(0, 2, 1), Vi)  # Σ_c w V Vᵀ per position (batched gemm, not einsum)
-        ii = np.arange(n)
-        dg = A[:, ii, ii]
-        scale = regularization * np.abs(dg).max(axis=1, keepdims=True)
-        A[:, ii, ii] = dg + np.where(np.abs(dg) <= scale, scale, 0.0)  # only dofs held by nothing
-        rhs = F[idx] + np.matmul((w * d[idx])[:, None, :], Vi)[:, 0]
-        qi = np.linalg.solve(A, rhs[..., None])[..., 0]
-        q[idx] = qi
-        delta = np.matmul(Vi, qi[..., None])[..., 0] - d[idx]
-        Hn = (delta > 0) & possible[idx]
-        changed = (Hn != H[idx]).any(axis=1)
-        H[idx] = Hn
-        todo[idx[~changed]] = False
-        if not todo.any():
-            converged = True
-            break
+    q, H, it, converged = active_set(_FullCells(V, F), support_stiffness, k, d, n, max_iterations, regularization)
     # final quantities with the final active set (consistent with q when converged)
     delta = np.matmul(V, q[..., None])[..., 0] - d
-    Hf = H & possible
+    Hf = H & (k > 0)
     kh = k * Hf
     ks = kh.sum(axis=1)
     approach = delta + d

@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .contact import active_set
+
 __all__ = ["AffineContact", "solve_contact_affine"]
 
 
@@ -39,48 +41,18 @@ def solve_contact_affine(support_stiffness: np.ndarray, basis: np.ndarray, xi: n
     """Unilateral contact at every position with V_i = basisᵀ (1, ξ_i, z_i) (see the module).
 
     ``basis`` (3, 12); ``xi``, ``z``, ``k``, ``gap`` (P, C); ``load`` (12,) or (P, 12).
-    The fixed-point loop, the empty-position rule and the regularisation of dofs held by
-    nothing are those of :func:`~.contact.solve_contact`.
+    The fixed-point loop is :func:`~.contact.active_set`, the one of :func:`~.contact.solve_contact`.
     """
     B = np.asarray(basis, dtype=float)
     k = np.asarray(k, dtype=float)
     d = np.asarray(gap, dtype=float)
     P, C = k.shape
     U = np.stack([np.ones_like(k), np.asarray(xi, dtype=float), np.asarray(z, dtype=float)], axis=-1)  # (P, C, 3)
-    Ks = np.asarray(support_stiffness, dtype=float)
     F = np.broadcast_to(np.asarray(load, dtype=float), (P, 12))
-    possible = k > 0
-    H = possible.copy()
-    r = np.zeros((P, 3))  # B q: the reduced approach coefficients
-    todo = np.ones(P, dtype=bool)
-    ii = np.arange(12)
-    converged = False
-    for _ in range(max_iterations):
-        idx = np.nonzero(todo)[0]
-        empty = ~H[idx].any(axis=1) & possible[idx].any(axis=1)
-        if empty.any():
-            rows = idx[empty]
-            H[rows, np.argmin(np.where(possible[rows], d[rows], np.inf), axis=1)] = True
-        w = k[idx] * H[idx]  # (p, C)
-        Ui = U[idx]
-        Mw = np.matmul((Ui * w[..., None]).transpose(0, 2, 1), Ui)  # (p, 3, 3) Σ w u uᵀ
-        A = Ks + B.T @ Mw @ B
-        dg = A[:, ii, ii]
-        scale = regularization * np.abs(dg).max(axis=1, keepdims=True)
-        A[:, ii, ii] = dg + np.where(np.abs(dg) <= scale, scale, 0.0)
-        rhs = F[idx] + np.matmul((w * d[idx])[:, None, :], Ui)[:, 0] @ B
-        qi = np.linalg.solve(A, rhs[..., None])[..., 0]
-        r[idx] = qi @ B.T
-        delta = np.matmul(Ui, r[idx][..., None])[..., 0] - d[idx]
-        Hn = (delta > 0) & possible[idx]
-        changed = (Hn != H[idx]).any(axis=1)
-        H[idx] = Hn
-        todo[idx[~changed]] = False
-        if not todo.any():
-            converged = True
-            break
+    r, H, _it, converged = active_set(_AffineCells(U, B, F), support_stiffness, k, d, 3, max_iterations,
+                                      regularization)  # r = B q: the reduced approach coefficients
     delta = np.matmul(U, r[..., None])[..., 0] - d
-    Hf = H & possible
+    Hf = H & (k > 0)
     kh = k * Hf
     ks = kh.sum(axis=1)
     ncells = Hf.sum(axis=1)
@@ -88,3 +60,28 @@ def solve_contact_affine(support_stiffness: np.ndarray, basis: np.ndarray, xi: n
         te = np.where(ks > 0, (kh * (delta + d)).sum(axis=1) / ks, np.nan)
     mean_u = np.matmul(Hf[:, None, :].astype(float), U)[:, 0] / np.maximum(ncells, 1)[:, None]
     return AffineContact(delta, Hf, ks, (kh * d).sum(axis=1), te, mean_u @ B, converged)
+
+
+@dataclass
+class _AffineCells:
+    """V_i = Bᵀ u_i, u_i = (1, ξ_i, z_i) (P, C, 3): the :class:`~.contact.Cells` of eq. 7's affine form."""
+
+    U: np.ndarray
+    B: np.ndarray
+    F: np.ndarray
+
+    def gather(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return self.U[idx], self.F[idx]
+
+    def stiffness(self, g: tuple, w: np.ndarray) -> np.ndarray:
+        Ui = g[0]
+        return self.B.T @ np.matmul((Ui * w[..., None]).transpose(0, 2, 1), Ui) @ self.B  # Bᵀ Σ w u uᵀ B
+
+    def load(self, g: tuple, wd: np.ndarray) -> np.ndarray:
+        return g[1] + np.matmul(wd[:, None, :], g[0])[:, 0] @ self.B
+
+    def state(self, q: np.ndarray) -> np.ndarray:
+        return q @ self.B.T
+
+    def approach(self, g: tuple, s: np.ndarray) -> np.ndarray:
+        return np.matmul(g[0], s[..., None])[..., 0]
