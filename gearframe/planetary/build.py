@@ -191,7 +191,7 @@ def _input_member(spec: Any, ps: Any, sun: Any, where: str) -> str:
 
 def check_planetary_sets(spec: Any) -> None:
     """Reference and geometry checks of every ``[[planetary_sets]]`` row (called by ``gf.load``)."""
-    from ..model.load import _bind_plugin
+    from ..model.bind import _bind_plugin
 
     shafts = {s.name: s for s in spec.shafts}
     names: set[str] = set()
