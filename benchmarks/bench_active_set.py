@@ -64,9 +64,9 @@ def cases(positions: int, slices: int) -> list[dict]:
 
 
 def timed(fn, cs: list[dict]) -> tuple[float, list]:
-    t = time.perf_counter()
+    t = time.process_time()  # CPU seconds of this process (one thread): robust to the other users' load
     r = [fn(c) for c in cs]
-    return time.perf_counter() - t, r
+    return time.process_time() - t, r
 
 
 def main() -> None:
@@ -97,7 +97,7 @@ def main() -> None:
         for r0, r1 in zip(ref, res):
             assert np.array_equal(r0.deflection, r1.deflection) and np.array_equal(r0.in_contact, r1.in_contact)
         b, n = np.median(times["before"]), np.median(times["after"])
-        print(f"{kind:6s}: 2 meshes x {a.positions} positions x {a.slices} slices: before {b:.3f} s, after {n:.3f} s "
+        print(f"{kind:6s}: 2 meshes x {a.positions} positions x {a.slices} slices: before {b:.3f} s, after {n:.3f} s CPU "
               f"(median of {a.repeat}), after/before = {n / b:.3f}; min {min(times['after']) / min(times['before']):.3f}; "
               "results bit-identical")
     sys.stdout.flush()

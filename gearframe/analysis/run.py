@@ -238,6 +238,9 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
             "base_period_revolutions": float(b.base_period_revolutions),
         },
     )
+    directions = {(s.info or {}).get("direction") for s in sols}
+    if len(directions) == 1 and None not in directions:  # a solver that follows the speeds up or down
+        ds.attrs["direction"] = str(directions.pop())
     fell_back = [(float(v), str(s.info["fallback"])) for v, s in zip(speeds, sols) if (s.info or {}).get("fallback")]
     if fell_back:  # the solver solved these speeds again another way (e.g. the ISM with Anderson mixing)
         ds.attrs.update(solver_fallback="; ".join(sorted({f for _, f in fell_back})),

@@ -141,6 +141,8 @@ class HarmonicBalance(PeriodicSolver):
             first = first or p
             sol, Xn = self._orbit(p, o, X, Om0)
             sol.info["order"] = int(np.nonzero(order == i)[0][0])
+            if o["direction"] != "given":
+                sol.info["direction"] = o["direction"]  # recorded in the run's attrs (gf.run)
             out[i] = sol
             X, Om0 = (Xn, 2 * np.pi / p.period) if sol.converged else (None, None)
         return out  # type: ignore[return-value]

@@ -104,6 +104,7 @@ def test_run_up_and_run_down_through_gf_run() -> None:
     up = gf.run(m, speeds, solver="hbm", direction="up")
     down = gf.run(m, speeds, solver="hbm", direction="down")
     assert up.converged.all() and down.converged.all() and up.attrs["solver"] == "hbm"
+    assert up.attrs["direction"] == "up" and down.attrs["direction"] == "down"
     np.testing.assert_allclose(up.sf_te.values[[0, 2]], down.sf_te.values[[0, 2]], rtol=1e-6)
     assert down.sf_te.values[1, 0] > 1.5 * up.sf_te.values[1, 0]
     assert up.total_contact_loss.values.all()
