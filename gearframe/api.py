@@ -72,7 +72,7 @@ def mesh_report(model) -> xr.Dataset:
                 "gear": ("mesh", [me.gear for me in system.meshes])},
         attrs=provenance(model),
     )
-    return ds
+    return describe(ds)
 
 
 def modal(model, n_modes: int | None = None, *, speed: Any = None, planetary: str = "auto") -> xr.Dataset:

@@ -31,7 +31,8 @@ def _coords(plan: Plan) -> dict[str, Any]:
     orders = t["order"].values
     coords: dict[str, Any] = {}
     for a in plan.axes:
-        attrs = {"long_name": f"model field {a.path}", "field_path": a.path}
+        attrs = {"long_name": f"model field {a.path}", "field_path": a.path,
+                 "reference": "sweep axis: the model-file field gf.sweep(over=...) varies"}
         if a.units is not None:
             attrs["units"] = a.units
         coords[a.path] = (a.path, a.coord, attrs)
@@ -46,7 +47,8 @@ def _coords(plan: Plan) -> dict[str, Any]:
         for idx, changes in plan.points():
             hashes[idx] = point_model(plan.key(changes), plan.raw, plan.source, changes).content_hash
         coords["point_model_hash"] = (tuple(plan.param_dims), hashes.astype(str),
-                                      {"long_name": "content hash of the model at each parameter point"})
+                                      {"long_name": "content hash of the model at each parameter point",
+                                       "reference": "gearframe Model.content_hash"})
     return coords
 
 

@@ -80,3 +80,25 @@ def test_every_variable_has_a_descriptive_long_name_and_a_reference():
             assert attrs.get("reference"), name
             assert len(attrs.get("long_name", "")) > 12 and not re.fullmatch(r"(eq\. ?[\d-]+|e_s\(M\*\)|V_ms)",
                                                                              attrs["long_name"]), name
+
+
+LABELS = ("mesh", "pair_dof", "pinion", "gear", "line", "shaft", "node", "component")
+
+
+def test_sweep_campbell_modal_and_mesh_report_variables_are_described():
+    """Every variable and coordinate of the sweep, Campbell, modal and mesh-report datasets has a
+    descriptive ``long_name`` and a ``reference`` (issue 17 item 4; labels excepted)."""
+    import warnings
+
+    import gearframe as gf
+
+    model = gf.load("single_stage_spur")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", gf.SolverWarning)
+        dsets = {"sweep": gf.sweep(model, [100.0], over={"meshes[0].cells": [10, 20]}, modes=6, stability=False),
+                 "campbell": gf.campbell(model, [0.0, 100.0]), "modal": gf.modal(model, n_modes=4),
+                 "mesh_report": gf.mesh_report(model)}
+    missing = [f"{kind}.{name}" for kind, ds in dsets.items() for name in ds.variables
+               if name not in LABELS and not (ds[name].attrs.get("reference")
+                                              and len(ds[name].attrs.get("long_name", "")) > 12)]
+    assert not missing, missing
