@@ -28,13 +28,13 @@ def _branch_solver(solver: str | None):
     from .. import solvers as _solvers
     from ..plugins import available
 
-    capable = [n for n, info in available("solvers").items() if hasattr(info.cls, "follow_branch")]
+    capable = [n for n, info in available("solvers").items() if info.cls.follows_branches()]
     if solver is None:
         if not capable:
             raise InputError("no registered solver can follow a branch (a solver with follow_branch)", "solver")
         solver = capable[0]
     slv = _solvers.get(solver)
-    if not hasattr(slv, "follow_branch"):
+    if not type(slv).follows_branches():
         raise InputError(f"solver {solver!r} cannot follow a branch; solvers that can: {', '.join(capable) or 'none'}",
                          "solver")
     return slv

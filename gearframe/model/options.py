@@ -134,7 +134,7 @@ def check_continuation(model, speed: Any = None, solver: Any = None, **opts: Any
     _speed(speed)
     _build(opts)
     if solver is None:
-        capable = [n for n, info in plugins.available("solvers").items() if hasattr(info.cls, "follow_branch")]
+        capable = [n for n, info in plugins.available("solvers").items() if info.cls.follows_branches()]
         solver = capable[0] if capable else None
     if solver is not None:
         _solver(model, solver, {k: v for k, v in opts.items() if k not in BUILD_OPTIONS}, own_options=False)

@@ -373,6 +373,16 @@ class Solver(Plugin):
         """Solve every problem (problems that differ only in period and force); the default loops."""
         return [self.solve(p, **options) for p in problems]
 
+    def follow_branch(self, problem: Any, frequency_range: tuple[float, float], **options: Any) -> dict[str, Any]:
+        """The branch hook of ``gf.continuation`` (see ``HarmonicBalance.follow_branch``); a solver that
+        can follow a branch of orbits overrides it (:meth:`follows_branches`)."""
+        raise NotImplementedError(f"solver {self.name!r} cannot follow a branch")
+
+    @classmethod
+    def follows_branches(cls) -> bool:
+        """Whether the solver overrides :meth:`follow_branch` (``gf.continuation`` can use it)."""
+        return cls.follow_branch is not Solver.follow_branch
+
     def wants_contact_model(self, options: Mapping[str, Any]) -> bool:
         """Whether a problem for this solver with these options should carry a ContactModel."""
         return bool(self.uses_contact_model and options.get("contact", True))

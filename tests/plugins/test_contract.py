@@ -173,3 +173,27 @@ def test_base_solver_batches_and_contact_flag():
     newmark = gf.solvers.get("newmark")
     assert newmark.uses_contact_model
     assert newmark.wants_contact_model({"contact": True}) and not newmark.wants_contact_model({"contact": False})
+
+
+def test_branch_hook_declared_on_the_base_class():
+    """``gf.continuation`` finds branch solvers by ``Solver.follows_branches()`` (no hasattr)."""
+    from gearframe.analysis.continuation import _branch_solver
+
+    assert reg.get("solvers", "hbm").follows_branches()
+    assert not reg.get("solvers", "ism").follows_branches() and not reg.get("solvers", "newmark").follows_branches()
+
+    class Brancher(Solver):
+        name = "brancher_s4"
+
+        def follow_branch(self, problem, frequency_range, **options):
+            return {}
+
+    with pytest.raises(NotImplementedError, match="cannot follow a branch"):
+        reg.get("solvers", "ism")().follow_branch(None, (1.0, 2.0))
+    reg.register("solvers", Brancher)
+    try:
+        assert isinstance(_branch_solver("brancher_s4"), Brancher)
+        with pytest.raises(gf.InputError, match="solvers that can: brancher_s4, hbm"):
+            _branch_solver("newmark")
+    finally:
+        reg.refresh()
