@@ -46,14 +46,15 @@ def _falls_back(o: dict[str, Any]) -> bool:
 
 def non_contracting(residuals: list[list[float]], idx: np.ndarray, o: dict[str, Any]) -> np.ndarray:
     """For the active speeds ``idx``: True where the relaxed iteration has stopped contracting (its best
-    residual of the last :data:`WINDOW` iterations is not :data:`STALL` × the best before), and a
-    retry with Anderson mixing will follow. All False when no retry is to follow."""
+    residual of the last :data:`WINDOW` iterations is not :data:`STALL` × the best before; checked
+    every 5th iteration), and a retry with Anderson mixing will follow. All False when no retry is
+    to follow."""
     out = np.zeros(idx.size, dtype=bool)
     if not _falls_back(o):
         return out
     for j, pi in enumerate(idx):
         r = residuals[pi]
-        if len(r) > WINDOW and min(r[-WINDOW:]) > STALL * min(r[:-WINDOW]):
+        if len(r) > WINDOW and len(r) % 5 == 0 and min(r[-WINDOW:]) > STALL * min(r[:-WINDOW]):  # every 5th: cheap
             out[j] = True
     return out
 
