@@ -96,7 +96,9 @@ def _solver(model, solver: Any, solver_opts: Mapping[str, Any], own_options: boo
     validate = getattr(cls, "validate_parameters", None)
     if validate is not None:
         try:
-            base = model.spec.solver.options() if own_options else {}
+            from ..analysis.options import model_solver_options  # the one splitter's rule, no warning here
+
+            base = model_solver_options(model, cls, warn=False) if own_options else {}
             validate({**base, **dict(solver_opts)}, f"solver {name}")
         except InputError:
             raise
@@ -132,7 +134,7 @@ def check_continuation(model, speed: Any = None, solver: Any = None, **opts: Any
     _speed(speed)
     _build(opts)
     if solver is None:
-        capable = [n for n, info in plugins.available("solvers").items() if hasattr(info.cls, "follow_branch")]
+        capable = [n for n, info in plugins.available("solvers").items() if info.cls.follows_branches()]
         solver = capable[0] if capable else None
     if solver is not None:
         _solver(model, solver, {k: v for k, v in opts.items() if k not in BUILD_OPTIONS}, own_options=False)
