@@ -99,14 +99,16 @@ class ReducedSystem:
         return dataclasses.replace(self.problem, **changes)
 
 
-def _damping(spec, n_modes: int, override) -> np.ndarray:
+def _damping(spec, n_modes: int, override, n_extra: int = 0) -> np.ndarray:
+    """Modal factors of the ``n_modes`` kept modes, then of ``n_extra`` pseudo-modes (a list's
+    further entries, its last one repeated)."""
     z = spec.damping.modal if override is None else override
     z = np.atleast_1d(np.asarray(z, dtype=float))
     if z.size == 1:
-        return np.full(n_modes, float(z[0]))
+        return np.full(n_modes + n_extra, float(z[0]))
     if z.size < n_modes:
         raise InputError(f"{z.size} modal damping factors for {n_modes} modes", "damping.modal")
-    return z[:n_modes]
+    return np.concatenate([z, np.full(n_extra, z[-1])])[:n_modes + n_extra]
 
 
 def default_linearisation(system: System) -> str:
@@ -129,7 +131,8 @@ def default_linearisation(system: System) -> str:
 
 def reduced_system(model, *, modes: int | None = None, reduced: bool = True, damping=None,
                    selection: str = "strain_energy", contact: bool = False,
-                   linearisation: str = "auto", kinematic_inertia: str = "train") -> ReducedSystem:
+                   linearisation: str = "auto", kinematic_inertia: str = "train",
+                   residual_vectors: bool | None = None) -> ReducedSystem:
     """Assemble, analyse and reduce once; cached per options on the system.
 
     ``modes``: pseudo-modes kept (default: the model's ``[solver] modes``);
@@ -148,6 +151,8 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
 
     ``kinematic_inertia``: which inertias the deviated kinematics of eq. 1 accelerates
     (:func:`kinematic_rotation`): ``"train"`` (default, eq. 1), ``"stage"`` or ``"off"``.
+    ``residual_vectors`` (default: ``[solver] residual_vectors``): add the static residual vectors
+    and gyroscopic partners as Ritz pseudo-modes (:mod:`gearframe.analysis.ritz`).
     """
     if linearisation not in LINEARISATIONS:
         raise InputError(f"linearisation must be one of {', '.join(map(repr, LINEARISATIONS))}, "
@@ -158,14 +163,16 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
     system = assemble(model)
     if linearisation == "auto":
         linearisation = default_linearisation(system)
-    key = ("reduced", modes, reduced, None if damping is None else tuple(np.atleast_1d(damping)),
-           selection, contact, kinematic_inertia, linearisation)  # linearisation last (tests read it)
+    if residual_vectors is None:
+        residual_vectors = bool(system.model.spec.solver.residual_vectors)
+    key = ("reduced", modes, reduced, None if damping is None else tuple(np.atleast_1d(damping)), selection,
+           contact, kinematic_inertia, bool(residual_vectors), linearisation)  # linearisation last (tests read it)
     return system.memo(key, lambda: _reduce(system, modes, reduced, damping, selection, contact, linearisation,
-                                            kinematic_inertia))
+                                            kinematic_inertia, bool(residual_vectors)))
 
 
 def _reduce(system: System, modes, reduced, damping, selection, contact, linearisation,
-            kinematic_inertia: str = "train") -> ReducedSystem:
+            kinematic_inertia: str = "train", residual_vectors: bool = False) -> ReducedSystem:
     spec = system.model.spec
     if not system.meshes and not spec.excitations:
         raise InputError("the model has no mesh and no [[excitations]]: nothing to excite",
@@ -181,10 +188,14 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
         idx = select_modes(system, min(m_req, n_el), by=selection)
     else:
         idx = np.flatnonzero(~md.rigid_body)
-    Phi = md.shapes[:, idx]
+    G = system_gyroscopic_matrix(system)
+    Phi, w = md.shapes[:, idx], 2 * np.pi * md.frequency[idx]
+    if reduced and residual_vectors and idx.size < n_el:  # static residual vectors, gyroscopic partners
+        from .ritz import basis
+
+        Phi, w, idx = basis(system, ms, md, idx, linearisation, kinematic_inertia, G)
     m = Phi.shape[1]
-    w = 2 * np.pi * md.frequency[idx]
-    zeta = _damping(spec, m, damping)
+    zeta = _damping(spec, idx.size, damping, m - idx.size)
     mass = np.eye(m)
     stiff = np.diag(w**2)
     damp = np.diag(2 * zeta * w)
@@ -229,10 +240,11 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
         force=force, period=period_revs * 2 * np.pi, mesh_frequencies=mesh_freq, dte_vectors=dte_vectors,
         contact=contact_model,
     )
-    Gphi = Phi.T @ system_gyroscopic_matrix(system) @ Phi
+    Gphi = Phi.T @ G @ Phi
     return ReducedSystem(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi, ms,
                          linearisation, kinematic_inertia, Gphi if np.any(Gphi) else None,
-                         (modes, reduced, damping, selection, contact, linearisation, kinematic_inertia))
+                         (modes, reduced, damping, selection, contact, linearisation, kinematic_inertia,
+                          residual_vectors))
 
 
 def _cell_linearisation(system: System, ms, Phi: np.ndarray, VPhi: np.ndarray, mesh_freq: np.ndarray):
@@ -350,14 +362,14 @@ def _kinematic_inertial_force(system: System, exc, Phi: np.ndarray,
         acc = np.fft.irfft(spec, n=N)  # δθ̈ / Ω_in²
         r = kinematic_rotation(system, s, kinematic_inertia)
         h = -(system.mass @ r)[:, None] * acc[None, :]  # (n, N)
-        part = Phi.T @ h
+        part = h if Phi is None else Phi.T @ h
         total = part if total is None else total + part
     return total
 
 
-def _deviation_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarray | None:
+def _deviation_inertial_force(system: System, exc, Phi: np.ndarray | None) -> np.ndarray | None:
     """Σ Φᵀ Ĥ of every deviation's :meth:`~gearframe.plugins.DeviationModel.inertial_force`
-    (eq. 13, e.g. an eccentric member's m e Ω²), per (rad/s)² of driver speed."""
+    (eq. 13, e.g. an eccentric member's m e Ω²), per (rad/s)² of driver speed (Ĥ itself for Φ None)."""
     gears = {g.name: g for g in system.model.spec.gears}
     total = None
     for me in system.meshes:
@@ -374,7 +386,7 @@ def _deviation_inertial_force(system: System, exc, Phi: np.ndarray) -> np.ndarra
                     continue
                 f = np.zeros((system.n, exc.angle.size))
                 f[system.dofs.node_dofs(g.shaft, g.node)] = h
-                part = Phi.T @ f
+                part = f if Phi is None else Phi.T @ f
                 total = part if total is None else total + part
     return total
 

@@ -108,7 +108,7 @@ def _solver(model, solver: Any, solver_opts: Mapping[str, Any], own_options: boo
                          f"frequency itself is cut off), got {nf!r}", f"solver {name}.n_f")
 
 
-BUILD_OPTIONS = ("modes", "reduced", "damping", "selection", "linearisation", "kinematic_inertia")
+BUILD_OPTIONS = ("modes", "reduced", "damping", "selection", "linearisation", "kinematic_inertia", "residual_vectors")
 
 
 def check_run(model, speed: Any = None, solver: Any = None, progress: Any = False, **opts: Any) -> None:
@@ -148,6 +148,8 @@ def _build(opts: Mapping[str, Any]) -> None:
         _int(opts["modes"], "modes", 1, MAX_MODES)
     if opts.get("reduced") is not None:
         _bool(opts["reduced"], "reduced")
+    if opts.get("residual_vectors") is not None:
+        _bool(opts["residual_vectors"], "residual_vectors")
     if opts.get("damping") is not None:
         _damping(opts["damping"])
     if opts.get("selection") is not None:
