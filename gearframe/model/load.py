@@ -67,6 +67,8 @@ class Model:
                         {"model": d.model, **_jsonable(d.params)} for d in pm.deviations]
             if data.get("operation", {}).get("gyroscopic") is True:  # issue 18: default on, hashed when off
                 del data["operation"]["gyroscopic"]
+            if data.get("solver", {}).get("residual_vectors") is False:  # #13/#18 session 4: hashed when on
+                del data["solver"]["residual_vectors"]
             for i, m in enumerate(self.spec.meshes):
                 data["meshes"][i]["stiffness"] = {"model": m.stiffness.model,
                                                   **_hash_params("stiffness", m.stiffness)}
