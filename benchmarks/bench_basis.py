@@ -38,7 +38,9 @@ SPEEDS160 = np.linspace(10.0, 1600.0, 160)
 def accuracy(name: str) -> dict:
     model = gf.load(name)
     full = gf.run(model, SPEEDS16, "ism", stability=False, reduced=False).sf_te.values
-    out = {}
+    floor = float(quasi_static_deviation(gf.run(model, [0.01], n_f=1000, energy_threshold=0.0, reduced=False)).max())
+    out = {"all_modes": {"basis": int(reduced_system(model, reduced=False).basis.shape[1]), "low_speed_pct": 100 * floor}}
+    print(f"{name:22s} all modes basis {out['all_modes']['basis']:4d}  low-speed {100 * floor:8.4f} %", flush=True)
     for k, rv in CONFIGS:
         opts = {"modes": k, "residual_vectors": rv}
         size = int(reduced_system(model, **opts).basis.shape[1])
