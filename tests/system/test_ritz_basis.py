@@ -177,3 +177,18 @@ def test_residual_vectors_option_is_validated(spur, tmp_path):
     raw["solver"]["residual_vectors"] = False
     assert gf.load(raw).content_hash == spur.content_hash  # off (the default) keeps old hashes
     assert reduced_system(on).basis.shape[1] > reduced_system(spur).basis.shape[1]
+
+
+@pytest.mark.slow
+def test_planet_phasing_still_cancels_with_residual_vectors():
+    """The residual vectors and partners must keep a planetary set's symmetry (degenerate groups whole):
+    Parker's sequential phasing (Z_s = 27, 4 planets) cancels the sun torque at h = 1, 2, 3, 5 and the net
+    force at h = 2, 4 as in tests/planetary/test_fe_assembly.py, now with ``residual_vectors=True``."""
+    from tests.planetary.test_fe_assembly import _phased, _sun_harmonics
+
+    seq = gf.run(_phased(27, 35, 97), [500.0], residual_vectors=True)
+    assert bool(seq.converged.all())
+    torque, force = _sun_harmonics(seq)
+    on_t, on_f = np.array([0, 0, 0, 1, 0], bool), np.array([1, 0, 1, 0, 1], bool)
+    assert np.all(torque[~on_t] < 1e-9) and np.all(torque[on_t] > 1e-2)
+    assert np.all(force[~on_f] < 1e-9) and np.all(force[on_f] > 1e-2)
