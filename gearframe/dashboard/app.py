@@ -35,18 +35,15 @@ __all__ = ["Explorer", "DEVIATION_TEMPLATES", "deviation_templates", "SYSTEM_FON
            "_split_quantity"]
 
 
-def _hv_pane(css: str = "", min_height: int = 300) -> pn.pane.HoloViews:
-    """A HoloViews pane whose axes are its own (Panel links equal dimension names across panes
-    unless ``linked_axes=False``)."""
-    return pn.pane.HoloViews(None, sizing_mode="stretch_width", min_height=min_height, linked_axes=False,
-                             css_classes=[css] if css else [])
-
-
 class Explorer(Views, pn.viewable.Viewer):
     """Interactive explorer of one geared system: model, quasi-static, modal, Campbell, sweep views."""
 
     def _setup(self) -> None:
         self._build_widgets()
+
+    def _hv_pane(self, css: str, min_height: int) -> pn.pane.HoloViews:
+        """A persistent pane of the Sweep / Compare tabs (its own axes, the chosen output backend)."""
+        return self.hv_pane(None, min_height=min_height, css_classes=[css])
 
     # ------------------------------------------------------------------ plots (each usable on its own)
 
@@ -139,14 +136,14 @@ class Explorer(Views, pn.viewable.Viewer):
         self.nc_download, self.html_download, self.csv_download = self.downloads
         self.toml_download = btn(w.FileDownload, "Edited model (TOML)", "success", callback=self._toml_callback,
                                  filename="gearframe-model.toml", css_classes=["gf-toml"])
-        self.sf_pane = _hv_pane("gf-sfte", 320)
-        self.sf_total_pane = _hv_pane("gf-sfte-total", 320)
-        self.df_pane = _hv_pane("gf-df", 320)
+        self.sf_pane = self._hv_pane("gf-sfte", 320)
+        self.sf_total_pane = self._hv_pane("gf-sfte-total", 320)
+        self.df_pane = self._hv_pane("gf-df", 320)
         self.live = SpeedViews()  # spectrum, DTE and the selected-speed lines, changed in place on a tap
         self.spectrum_pane, self.dte_pane = self.live.spectrum_pane, self.live.dte_pane
-        self.waterfall_pane = _hv_pane("gf-waterfall", 340)
-        self.compare_pane = _hv_pane("gf-compare", 320)
-        self.difference_pane = _hv_pane("gf-difference", 260)
+        self.waterfall_pane = self._hv_pane("gf-waterfall", 340)
+        self.compare_pane = self._hv_pane("gf-compare", 320)
+        self.difference_pane = self._hv_pane("gf-difference", 260)
         self.nonlinear = BranchState(self)  # the Nonlinear tab (nonlinear.py)
         self.svg_select, self.svg_download = svg_widgets(self)  # any plot as SVG (svgexport.py)
         self._taps: list = []
@@ -240,6 +237,15 @@ class Explorer(Views, pn.viewable.Viewer):
 
     def _on_dev_value(self, path: str, event: Any) -> None:
         self.deviation_values = {**self.deviation_values, path: event.new}
+
+    @param.depends("output_backend", watch=True)
+    def _redraw(self) -> None:
+        """Draw every plot anew with :attr:`output_backend` (BokehJS reads it when it builds a plot):
+        the sweep panes and the live spectrum / DTE figures here, the tab views through their
+        ``param.depends``."""
+        self.live.output_backend = self.output_backend
+        self.live.clear()
+        self._refresh_sweep()
 
     @param.depends("result", "reference", "compare", "speed_unit", "show_total", watch=True)
     def _refresh_sweep(self) -> None:

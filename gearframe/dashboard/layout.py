@@ -13,6 +13,7 @@ import param
 
 from . import planetary
 from .state import ExplorerState
+from .svgexport import BACKENDS, BackendPane
 
 __all__ = ["SYSTEM_FONT", "Fast", "LocalFast", "Views", "page", "btn", "named"]
 
@@ -66,8 +67,15 @@ class Views(ExplorerState):
     speed_unit = param.Selector(default="rad/s", objects=["rad/s", "rpm"], doc="unit of speeds in tables and plots")
     freq_unit = param.Selector(default="orders", objects=["orders", "Hz"], doc="abscissa of the spectra")
     show_total = param.Boolean(default=True, doc="show SF(te_total) beside SF(DTE)")
+    output_backend = param.Selector(default="canvas", objects=list(BACKENDS),
+                                    doc="Bokeh drawing of every plot: svg makes each toolbar's save an SVG")
 
-    @param.depends("model")
+    def hv_pane(self, obj: Any = None, **params: Any) -> BackendPane:
+        """A HoloViews pane with its own axes, drawn with :attr:`output_backend`."""
+        params.setdefault("sizing_mode", "stretch_width")
+        return BackendPane(obj, backend_of=lambda: self.output_backend, **params)
+
+    @param.depends("model", "output_backend")
     def overview_view(self) -> pn.viewable.Viewable:
         if self.model is None:
             return pn.pane.Markdown("No model loaded.")
@@ -85,8 +93,7 @@ class Views(ExplorerState):
                           "#### Mesh report", pn.pane.DataFrame(self.mesh_report_table(), sizing_mode="stretch_width",
                                                                 float_format="{:.5g}".format),
                           sizing_mode="stretch_width"),
-                pn.Column(pn.pane.HoloViews(self.layout_plot(), sizing_mode="stretch_width", min_height=360,
-                                            linked_axes=False),
+                pn.Column(self.hv_pane(self.layout_plot(), min_height=360),
                           "#### Assembly",
                           pn.pane.Str(self._system.summary(), sizing_mode="stretch_width", css_classes=["gf-summary"],
                                       styles={"font-size": "11px", "overflow-x": "auto", "white-space": "pre-wrap",
@@ -95,16 +102,15 @@ class Views(ExplorerState):
                 sizing_mode="stretch_width"),
             sizing_mode="stretch_width", css_classes=["gf-overview"])
 
-    @param.depends("model")
+    @param.depends("model", "output_backend")
     def quasi_static_view(self) -> pn.viewable.Viewable:
         if self.is_planetary():
             return pn.pane.Markdown(planetary.notice())
         if self.quasi_static_ds is None:
             return pn.pane.Markdown("No model loaded.")
-        return pn.pane.HoloViews(self.quasi_static_plot(), sizing_mode="stretch_width", min_height=720,
-                                 linked_axes=False, css_classes=["gf-qs"])
+        return self.hv_pane(self.quasi_static_plot(), min_height=720, css_classes=["gf-qs"])
 
-    @param.depends("model", "selected_mode", "speed_unit")
+    @param.depends("model", "selected_mode", "speed_unit", "output_backend")
     def modal_view(self) -> pn.viewable.Viewable:
         if self.is_planetary():
             return pn.pane.Markdown(planetary.notice("the FE mode view") + " The lumped modes are listed there.")
@@ -117,15 +123,14 @@ class Views(ExplorerState):
         return pn.Row(
             pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)", table,
                       width=560),
-            pn.pane.HoloViews(self.mode_shape_plot(), sizing_mode="stretch_width", min_height=560,
-                              linked_axes=False, css_classes=["gf-mode-shape"]),
+            self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
             sizing_mode="stretch_width")
 
     def _on_mode_pick(self, event: Any) -> None:
         if event.new:
             self.selected_mode = int(event.new[0])
 
-    @param.depends("model", "speed_unit", "speed_range", "campbell_ds", "campbell_status")
+    @param.depends("model", "speed_unit", "speed_range", "campbell_ds", "campbell_status", "output_backend")
     def campbell_view(self) -> pn.viewable.Viewable:
         if self.is_planetary():
             return pn.pane.Markdown(planetary.notice())
@@ -138,14 +143,13 @@ class Views(ExplorerState):
         if self.campbell_ds is not None:
             from ..results.campbell_plots import speed_campbell_plot
 
-            extra.append(pn.pane.HoloViews(
+            extra.append(self.hv_pane(
                 speed_campbell_plot(self.campbell_ds, rpm=self.speed_unit == "rpm").opts(
                     responsive=True, framewise=True, shared_axes=False),
-                sizing_mode="stretch_width", min_height=460, linked_axes=False, css_classes=["gf-campbell-speed"]))
+                min_height=460, css_classes=["gf-campbell-speed"]))
         return pn.Column(
             *extra,
-            pn.pane.HoloViews(self.campbell_plot(), sizing_mode="stretch_width", min_height=460, linked_axes=False,
-                              css_classes=["gf-campbell"]),
+            self.hv_pane(self.campbell_plot(), min_height=460, css_classes=["gf-campbell"]),
             pn.pane.Markdown("Crossings (×) of a mesh-order line with a mode are the tooth critical speeds; "
                              "the Modal tab lists them per mode (critical speed column). Natural frequencies "
                              "are those of the time-averaged system (constant in speed); the button above computes "
@@ -195,10 +199,12 @@ class Views(ExplorerState):
         return pn.Column(self.system_select, "Or upload a model file (.toml):", self.upload, self.alert,
                          _label("Speed unit"), _toggle(self.param.speed_unit, "gf-speed-unit"),
                          _label("Spectrum axis"), _toggle(self.param.freq_unit, "gf-freq-unit"),
+                         _label("Plot drawing (svg: the toolbar saves SVG)"),
+                         _toggle(self.param.output_backend, "gf-backend"),
                          pn.pane.Markdown(
                              "TE in µm, forces in N, stiffness in N/µm. Catalog systems are the paper's "
                              "single-stage, type A and type B trains. Edit deviations and run speed sweeps "
-                             "in the **Sweep** tab; every plot's toolbar saves a PNG, the box below an SVG."),
+                             "in the **Sweep** tab; every plot's toolbar saves a PNG (an SVG with *svg* drawing above), the box below an SVG drawn on the server."),
                          self.svg_select, self.svg_download,
                          sizing_mode="stretch_width")
 

@@ -141,6 +141,7 @@ class SpeedViews:
         self._ds: xr.Dataset | None = None  # the result the figures were built for
         self._built: tuple[Any, Any] | None = None  # (spectrum, DTE) figures with their sources
         self._location: float | None = None
+        self.output_backend = "canvas"  # Bokeh's drawing of the figures built next (svgexport.py)
 
     def clear(self) -> None:
         self.spectrum_pane.object = self.dte_pane.object = None
@@ -162,6 +163,7 @@ class SpeedViews:
         if self._ds is not ds or self._built is None:
             self._built = (spectrum_figure(ds, at, shaft_orders, speed_unit=speed_unit, freq_unit=freq_unit),
                            dte_figure(ds, at, speed_unit))
+            self._built[0][0].output_backend = self._built[1][0].output_backend = self.output_backend
             self.spectrum_pane.object, self.dte_pane.object = self._built[0][0], self._built[1][0]
             self._ds = ds
             if spans:

@@ -216,13 +216,13 @@ class BranchState(param.Parameterized):
         torque.param.watch(lambda e: self.set_torque(e.new), "value")
         self.explorer.param.watch(lambda _e: setattr(torque, "value", self._torque()), "model")
 
-        @param.depends(self.param.branch, self.param.mesh, self.explorer.param.speed_unit)
+        @param.depends(self.param.branch, self.param.mesh, self.explorer.param.speed_unit,
+                       self.explorer.param.output_backend)
         def plot_pane(*_values: Any) -> Any:
             if self.branch is None:
                 return pn.pane.Markdown("Pick a speed range (a few tens of rad/s around a critical speed at low "
                                         "torque) and press *Follow the branch*.")
-            return pn.pane.HoloViews(self.plot(), sizing_mode="stretch_width", min_height=420, linked_axes=False,
-                                     css_classes=["gf-branch"])
+            return self.explorer.hv_pane(self.plot(), min_height=420, css_classes=["gf-branch"])
 
         controls = pn.Column(
             w.Select.from_param(self.param.solver, name="Solver (continuation)"), torque,

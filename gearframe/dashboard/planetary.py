@@ -16,9 +16,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import param
-
-from .. import InputError
 
 __all__ = ["set_planetary", "planetary_table", "model_view", "notice"]
 
@@ -28,31 +25,9 @@ def set_planetary(state: Any, model: Any) -> None:
     does for FE models): modes of the lumped model, no FE data."""
     from ..api import modal
 
-    try:
-        md = modal(model, n_modes=None)
-    except InputError as exc:
-        state.error = str(exc)
-        return
-    except Exception as exc:
-        state.error = f"{model.source}: planetary modal analysis failed: {type(exc).__name__}: {exc}"
-        return
-    state.error = ""
-    state._system = None
-    state.mesh_report_ds, state.quasi_static_ds, state.modal_ds = None, None, md
-    state.param.selected_mode.bounds = (0, md.mode.size - 1)
-    state.param.waterfall_mesh.objects = []
-    state.forget_runs()
-    state.campbell_ds = None
-    sp = model.spec.operation.speed
-    elastic = ~md.rigid_body.values
-    with param.parameterized.batch_call_watchers(state):
-        state.speed_range = (float(sp.start), float(sp.stop))
-        state.selected_mode = int(np.argmax(elastic)) if elastic.any() else 0
-        state.waterfall_mesh = None
-        state.deviation_values = {}
-        state.progress = 0
-        state.status = ""
-        state.model = model
+    md = state._analyse(lambda: modal(model, n_modes=None), f"{model.source}: planetary modal analysis")
+    if md is not None:
+        state._set_datasets(model, None, None, None, md)
 
 
 def planetary_table(ds: Any) -> pd.DataFrame:
@@ -78,10 +53,8 @@ def model_view(state: Any) -> Any:
     return pn.Column(
         pn.pane.Markdown(f"### {m.name} (planetary set {ds.attrs.get('planetary_set', '')})\n"
                          f"{m.spec.description or ''}\n\n{notice('the FE tabs')}"),
-        pn.Row(pn.pane.HoloViews(lay, sizing_mode="stretch_width", min_height=420, linked_axes=False,
-                                 css_classes=["gf-planetary-layout"]),
-               pn.pane.HoloViews(modes, sizing_mode="stretch_width", min_height=420, linked_axes=False,
-                                 css_classes=["gf-planetary-modes"]), sizing_mode="stretch_width"),
+        pn.Row(state.hv_pane(lay, min_height=420, css_classes=["gf-planetary-layout"]),
+               state.hv_pane(modes, min_height=420, css_classes=["gf-planetary-modes"]), sizing_mode="stretch_width"),
         pn.pane.DataFrame(planetary_table(ds), index=False, sizing_mode="stretch_width",
                           css_classes=["gf-planetary-table"]),
         sizing_mode="stretch_width", css_classes=["gf-overview"])

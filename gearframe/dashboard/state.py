@@ -10,6 +10,7 @@ deviation edits are the pure functions of :mod:`.deviations`.
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -132,31 +133,41 @@ class ExplorerState(RunState):
 
             set_planetary(self, model)
             return
+        out = self._analyse(lambda: (assemble(model), mesh_report(model), quasi_static(model),
+                                     modal(model, n_modes=self.n_modal())), f"{model.source}: analysis")
+        if out is not None:
+            self._set_datasets(model, *out)
+
+    def _analyse(self, fn: Callable[[], Any], what: str) -> Any:
+        """``fn()`` for the page: an InputError's message (file and field) or, for any other exception,
+        one line ``"<what> failed: <type>: <message>"`` goes to :attr:`error` and None is returned
+        (the page keeps the previous model); on success the error is cleared."""
         try:
-            system = assemble(model)
-            mr = mesh_report(model)
-            qs = quasi_static(model)
-            md = modal(model, n_modes=self.n_modal())
+            out = fn()
         except InputError as exc:
             self.error = str(exc)
-            return
-        except Exception as exc:
-            self.error = f"{model.source}: analysis failed: {type(exc).__name__}: {exc}"
-            return
+            return None
+        except Exception as exc:  # an analysis bug must not take the page down
+            self.error = f"{what} failed: {type(exc).__name__}: {exc}"
+            return None
         self.error = ""
+        return out
+
+    def _set_datasets(self, model: Any, system: Any, mr: xr.Dataset | None, qs: xr.Dataset | None,
+                      md: xr.Dataset) -> None:
+        """Show a model whose analyses succeeded: its datasets, the mode and mesh choices, no runs."""
         self._system = system
         self.mesh_report_ds, self.quasi_static_ds, self.modal_ds = mr, qs, md
         sp = model.spec.operation.speed
-        lo, hi = float(sp.start), float(sp.stop)
         self.param.selected_mode.bounds = (0, md.mode.size - 1)
-        first_elastic = int(np.argmax(~md.rigid_body.values)) if (~md.rigid_body.values).any() else 0
-        meshes = [str(m) for m in mr.mesh.values]
+        elastic = ~md.rigid_body.values
+        meshes = [] if mr is None else [str(m) for m in mr.mesh.values]
         self.param.waterfall_mesh.objects = meshes
         self.forget_runs()
         self.campbell_ds = None
         with param.parameterized.batch_call_watchers(self):
-            self.speed_range = (lo, hi)
-            self.selected_mode = first_elastic
+            self.speed_range = (float(sp.start), float(sp.stop))
+            self.selected_mode = int(np.argmax(elastic)) if elastic.any() else 0
             self.waterfall_mesh = meshes[0] if meshes else None
             self.deviation_values = {}
             self.progress = 0

@@ -1,9 +1,13 @@
-"""SVG export of any plot of the explorer (issue 16: "PNG/SVG of any plot").
+"""SVG of any plot of the explorer (issue 16: "PNG/SVG of any plot"), two ways.
 
-The toolbar of every plot saves a PNG in the browser; the sidebar's *Plot as SVG*
-picks one of :func:`svg_plots` and downloads it as a vector file drawn on the server
-(:func:`gearframe.results.svg.plot_svg`, matplotlib's SVG writer: one ``<path>`` per
-curve, text as text), so no browser extension and no network are needed.
+* In the browser: the sidebar's *Plot drawing* switch (``Views.output_backend``) redraws every
+  Bokeh plot of the page with Bokeh's ``output_backend="svg"``; each plot's toolbar *save* then
+  writes an SVG of exactly what is shown (Bokeh styling included). The plots are built anew
+  (BokehJS reads ``output_backend`` only when it creates a plot's view): panes made by
+  :class:`BackendPane` set it on every Bokeh ``Plot`` of the model they hand to the page.
+* On the server: *Plot as SVG* picks one of :func:`svg_plots` and downloads it as a vector file
+  drawn by :func:`gearframe.results.svg.plot_svg` (matplotlib's SVG writer: one ``<path>`` per
+  curve, text as text), no browser needed.
 """
 
 from __future__ import annotations
@@ -12,7 +16,40 @@ import io
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["svg_plots", "svg_file", "svg_widgets"]
+import panel as pn
+
+__all__ = ["svg_plots", "svg_file", "svg_widgets", "BACKENDS", "BackendPane", "set_output_backend"]
+
+#: Bokeh's output backends offered by the *Plot drawing* switch
+BACKENDS = ("canvas", "svg")
+
+
+def set_output_backend(model: Any, backend: str) -> int:
+    """Set ``output_backend`` on every Bokeh ``Plot`` in ``model``'s tree; returns their number."""
+    from bokeh.models import Plot
+
+    if model is None or not hasattr(model, "select"):
+        return 0
+    figs = list(model.select({"type": Plot}))
+    for fig in figs:
+        fig.output_backend = backend
+    return len(figs)
+
+
+class BackendPane(pn.pane.HoloViews):
+    """A HoloViews pane whose Bokeh plots are drawn with the backend ``backend_of()`` returns
+    (the explorer's ``output_backend``), set before the model reaches the page."""
+
+    def __init__(self, object: Any = None, *, backend_of: Callable[[], str] = lambda: "canvas",  # noqa: A002
+                 **params: Any) -> None:
+        self._backend_of = backend_of
+        params.setdefault("linked_axes", False)
+        super().__init__(object, **params)
+
+    def _get_model(self, doc: Any, root: Any = None, parent: Any = None, comm: Any = None) -> Any:
+        model = super()._get_model(doc, root, parent, comm)
+        set_output_backend(model, self._backend_of())
+        return model
 
 
 def svg_plots(app: Any) -> dict[str, Callable[[], Any]]:

@@ -18,12 +18,17 @@ from gearframe.dashboard import Explorer, ExplorerState, export, plots
 from gearframe.model import load
 
 
-@pytest.fixture(scope="module")
-def spur():
-    a = Explorer(system="single_stage_spur", speed_count=8, modes=10)
-    a.speed_range = (100.0, 1500.0)
+def _ran(system: str, count: int, speeds: tuple[float, float]) -> Explorer:
+    """An explorer of a catalog system after one blocking sweep (10 modes) over ``speeds`` [rad/s]."""
+    a = Explorer(system=system, speed_count=count, modes=10)
+    a.speed_range = speeds
     assert a.run(blocking=True) is not None, a.error
     return a
+
+
+@pytest.fixture(scope="module")
+def spur():
+    return _ran("single_stage_spur", 8, (100.0, 1500.0))
 
 
 @pytest.mark.slow
@@ -68,10 +73,7 @@ def test_invalid_speeds_give_a_message(spur, count, rng, needle):
 def separating():
     # the long-relief single stage loses contact partially at every speed (the plain spur unit did
     # near 700 rad/s with one-element shafts; with the converged default it keeps contact, issue 13)
-    a = Explorer(system="single_stage_spur_long_relief", speed_count=4, modes=10)
-    a.speed_range = (300.0, 1200.0)
-    assert a.run(blocking=True) is not None, a.error
-    return a
+    return _ran("single_stage_spur_long_relief", 4, (300.0, 1200.0))
 
 
 def test_flagged_speeds_listed_and_marked(separating):
