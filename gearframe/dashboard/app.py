@@ -295,6 +295,9 @@ class Explorer(Views, pn.viewable.Viewer):
             self.live.clear()
             return
         self.live.show(self.result, s, self.shaft_orders(), speed_unit=self.speed_unit, freq_unit=self.freq_unit)
+        # in a notebook Panel sends a held document's events only when it pushes, and a change of a
+        # Bokeh model is not pushed by itself: send the in-place changes now (no-op when served)
+        pn.io.push_notebook(self.spectrum_pane, self.dte_pane, self.sf_pane, self.sf_total_pane, self.df_pane)
 
     @param.depends("waterfall_mesh", watch=True)
     def _refresh_waterfall(self) -> None:
