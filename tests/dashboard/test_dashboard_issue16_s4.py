@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numpy as np
+import panel as pn
 import pytest
 from bokeh.document import Document
 from bokeh.models import ColumnDataSource, Plot
@@ -97,3 +98,39 @@ def test_analysis_errors_are_one_line_and_keep_the_model(monkeypatch):
     st._set_model(gf.load("planetary_lin_parker"))
     assert "planetary modal analysis failed: ValueError: singular matrix" in st.error
     assert st.model is model
+
+
+@pytest.mark.slow
+def test_quasi_static_view_shows_no_load_te_and_deviation_force(ran):
+    """Defect 8 (audit gap): the no-load TE (dashed) and the deviation force (eq. 20) are drawn, in µm
+    and N, from the quasi-static dataset; on the unmodified unit both are exactly zero."""
+    import holoviews as hv
+
+    qs = ran.quasi_static_ds
+    k, te, dev = ran.quasi_static_plot()
+    no_load = [c for c in te if "no load" in c.label]
+    assert [c.label for c in no_load] == [f"{m} no load" for m in qs.mesh.values]
+    assert all(c.opts.get("style").kwargs["line_dash"] == "dashed" for c in no_load)
+    for i, m in enumerate(qs.mesh.values):
+        np.testing.assert_allclose(no_load[i].dimension_values(1), qs.te_no_load.sel(mesh=m).values * 1e6, rtol=1e-12)
+        np.testing.assert_allclose(list(dev)[i].dimension_values(1), qs.deviation_force.sel(mesh=m).values, rtol=1e-12)
+        np.testing.assert_allclose(list(k)[i].dimension_values(1), qs.mesh_stiffness.sel(mesh=m).values * 1e-6,
+                                   rtol=1e-12)  # N/µm, not 2e9 N/m ticks
+    assert np.all(qs.te_no_load.values == 0) and np.all(qs.deviation_force.values == 0)
+    assert isinstance(k, hv.Overlay)
+
+
+@pytest.mark.slow
+def test_mode_picked_in_the_table_is_drawn(ran):
+    """Mode view (audit gap): a click on a row of the Modal table selects that mode's shape."""
+    try:
+        view = ran.modal_view()
+        table = view.select(pn.widgets.Tabulator)[0]
+        table.selection = [5]
+        assert ran.selected_mode == 5
+        shape = ran.modal_view().select(BackendPane)[0].object
+        f5 = float(ran.modal_ds.natural_frequency.isel(mode=5))
+        assert any(f"{f5:.0f}" in str(ov.opts.get("plot").kwargs.get("title", "")) or f"{f5:.1f}" in str(
+            ov.opts.get("plot").kwargs.get("title", "")) for ov in shape) or f"{f5:.0f}" in str(shape), f5
+    finally:
+        ran.selected_mode = 1
