@@ -15,7 +15,7 @@ from gearframe.results.postprocess import quasi_static_deviation
 
 
 def fig_filter() -> dict:
-    """Figure 17: energy filter levels 0.01 (paper) vs 0.001 (default) vs none."""
+    """Figure 17: energy filter levels 0.01 (paper) vs 0.001 (the previous default) vs none (default)."""
     sp = np.linspace(20.0, 1600.0, 80)
     out = {}
     fig, axes = plt.subplots(1, 2, figsize=(12, 4))
@@ -37,6 +37,7 @@ def fig_filter() -> dict:
             "0.01_vs_0.001_percent": float(np.abs(_rel(res[0.01].sf_te, res[0.001].sf_te)).max() * 100),
             "0.001_vs_0_percent": float(np.abs(_rel(res[0.001].sf_te, res[0.0].sf_te)).max() * 100),
             "time_s": {str(k): v.attrs["t"] for k, v in res.items()},
+            "options": options_of(res[0.0], elements_per_segment="auto", stability=False),
         }
         ax.set(title=name, xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]")
         ax.legend(fontsize=8)
@@ -53,14 +54,15 @@ def fig_sampling() -> dict:
     for spm in (64, 32, 24, 16):
         raw = _raw("single_stage_spur")
         raw["solver"]["samples_per_mesh_period"] = spm
-        res[spm] = gf.run(raw, sp).sf_te.values[:, 0]
+        ds = gf.run(raw, sp)
+        res[spm] = ds.sf_te.values[:, 0]
         ax.plot(sp, res[spm] * UM, label=f"{spm} samples / mesh period")
         out[spm] = float(np.abs(_rel(res[spm], res[64])).max() * 100)
     ax.set(xlabel="pinion speed [rad/s]", ylabel="SF(TE) [µm]", title="single-stage spur, ISM (Figure 15)")
     ax.legend()
     ax.grid(alpha=0.3)
-    return {"max_dev_vs_64_percent": out, "figure": _save(fig, "sampling")}
-
+    return {"max_dev_vs_64_percent": out, "options": options_of(ds, elements_per_segment="auto"),
+            "figure": _save(fig, "sampling")}
 
 
 def fig_stiffness() -> dict:
@@ -91,7 +93,7 @@ def fig_stiffness() -> dict:
 
 
 def fig_relief() -> dict:
-    """Figures 24 and 31: long tip reliefs on type A and type B (ISM, 25 modes)."""
+    """Figures 24 and 31: long tip reliefs on type A and type B (default ISM: the files' modes)."""
     sp = np.linspace(20.0, 1600.0, 80)
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     out = {}
@@ -100,7 +102,8 @@ def fig_relief() -> dict:
     ):
         a = gf.run(base, sp, stability=False)
         b = gf.run(rel, sp, stability=False)
-        out[base] = {}
+        out[base] = {"options": options_of(a, elements_per_segment="auto", stability=False),
+                     "options_relief": options_of(b, elements_per_segment="auto", stability=False)}
         for j, mesh in enumerate(a.mesh.values):
             ax = axes[row, j]
             ax.plot(sp, a.sf_te[:, j] * UM, "-", label="no modification")
@@ -164,6 +167,7 @@ def tables() -> dict:
         ):
             ds = gf.run(name, [0.01], **opts)
             row[label] = [float(e * 100) for e in quasi_static_deviation(ds)]
+            row.setdefault("options_default", options_of(ds, elements_per_segment="auto"))
         low[name] = row
     out["low_speed_percent"] = low
     return out

@@ -83,14 +83,23 @@ def _warn_flags(ds: xr.Dataset, slv) -> None:
     if unstable.any():
         warnings.warn(f"periodic solution unstable (Floquet) at {speeds(unstable)} rad/s: a parametric "
                       "instability; the response there grows until contact is lost", SolverWarning, stacklevel=3)
-    if not slv.uses_contact_model and ds.total_contact_loss.values.any():
+    if slv.uses_contact_model:
+        return
+    total = ds.total_contact_loss.values.any(axis=1)
+    partial = ds.contact_loss.values.any(axis=1) & ~total  # issue 13 item 2: cells whose force reaches zero
+    if total.any() or partial.any():
         from ..plugins import available
 
         with_contact = [n for n, info in available("solvers").items() if info.cls.uses_contact_model]
-        check = f"; check with solver={with_contact[0]!r}" if with_contact else ""
-        warnings.warn(f"tooth separation predicted at {speeds(ds.total_contact_loss.values.any(axis=1))} rad/s: "
-                      f"the linearised excitations (eq. 18-20) do not hold there{check}",
-                      SolverWarning, stacklevel=3)
+        check = f"; check with solver={' or '.join(map(repr, sorted(with_contact)))}" if with_contact else ""
+        where = []
+        if total.any():
+            where.append(f"tooth separation predicted at {speeds(total)} rad/s")
+        if partial.any():
+            where.append(f"partial contact loss (the dynamic force of some contact cells reaches zero) "
+                         f"predicted at {speeds(partial)} rad/s")
+        warnings.warn(f"{'; '.join(where)} (see 'contact_loss'): the linearised excitations (eq. 18-20) "
+                      f"do not hold there{check}", SolverWarning, stacklevel=3)
 
 
 #: bytes of the (speeds × modes × harmonics) complex spectra of a batch: the problems' forces and the
