@@ -84,8 +84,8 @@ def row(rec: dict) -> str:
     lost, errs, worst = [], [], None
     for i, key in done:
         nm = rec["newmark"][key]
-        if any(nm["contact_loss"]) or not nm["converged"]:
-            lost.append(key)
+        if any(nm["contact_loss"]) or not nm["converged"]:  # * : Newmark not converged (max_periods)
+            lost.append(key + ("" if nm["converged"] else "*"))
             continue
         e = np.abs(np.array(ism["sf_te"][i]) / np.array(nm["sf_te"]) - 1).max()
         errs.append(e)
