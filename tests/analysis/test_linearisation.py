@@ -67,17 +67,33 @@ def test_a_solver_that_breaks_its_contract_raises_solver_error():
         gf.run("single_stage_spur", [100.0], solver=Broken, modes=4)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("name", ["single_stage_spur", "single_stage_helical", "type_b_helical"])
-def test_default_run_matches_contact_newmark_at_8_speeds(name):
-    """Default ``gf.run`` (auto linearisation, unfiltered ISM) vs Newmark with contact, 200–1600 rad/s.
+# issue 13 item 2 (docs/validation.md §0.4, benchmarks/reference/item2_table.py): the speeds of
+# 200-1600 rad/s (8) at which contact Newmark keeps full contact, on the cheaper catalog files
+_ALL8 = np.linspace(200.0, 1600.0, 8)
+FULL_CONTACT = {
+    "single_stage_spur": _ALL8,
+    "single_stage_spur_pitch_errors": _ALL8,
+    "single_stage_spur_short_relief": np.array([600.0]),
+    "single_stage_helical": _ALL8,
+    "type_b_spur": np.delete(_ALL8, 2),  # Newmark loses contact at 600 rad/s
+    "type_b_helical": _ALL8,
+}
 
-    Tolerance 3 % on SF(TE) wherever Newmark keeps contact (none of these loses it).
-    Measured: 1.3 % (spur, averaged V_ms), 0.5 % and 0.7 % (helical, per-cell model);
-    the paper's averaged V_ms is 7.5 % and 37 % off on the two helical units.
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(FULL_CONTACT))
+def test_default_run_matches_contact_newmark_at_8_speeds(name):
+    """Default ``gf.run`` vs Newmark with contact where Newmark keeps full contact, 200–1600 rad/s.
+
+    Default run: the file's modes (40 single stage, 60 type B), converged shafts
+    (``elements_per_segment = "auto"``), ``linearisation = "auto"`` (averaged V_ms on spur files,
+    per-cell on helical ones), unfiltered ISM. Newmark: its defaults (one step per sample,
+    Δt = T/N), ``contact=True``, ``stability=False``. Tolerance 3 % on SF(TE) (issue 13 item 2).
+    Measured (§0.4): 0.72 / 0.66 / 0.32 / 0.47 % on the single-stage spur, pitch-error, short-relief
+    (600 rad/s) and helical units, 2.63 % (type B spur, at 1200 rad/s) and TYPEB_HELICAL.
     """
-    speeds = np.linspace(200.0, 1600.0, 8)
-    nm = gf.run(name, speeds, solver="newmark")
-    assert not nm.contact_loss.values.any()
+    speeds = FULL_CONTACT[name]
+    nm = gf.run(name, speeds, solver="newmark", stability=False)
+    assert nm.converged.values.all() and not nm.contact_loss.values.any()
     ds = gf.run(name, speeds)
     assert float(np.abs(ds.sf_te / nm.sf_te - 1).max()) < 0.03
