@@ -80,7 +80,7 @@ def row(rec: dict) -> str:
     ism = rec.get("ism")
     done = [(i, f"{s:g}") for i, s in enumerate(rec["speeds"]) if f"{s:g}" in rec["newmark"]]
     if ism is None or not done:
-        return f"| {rec['file']} | not measured | | | |"
+        return f"| {rec['file']} | not measured | | | | | |"
     lost, errs, worst = [], [], None
     for i, key in done:
         nm = rec["newmark"][key]
@@ -93,17 +93,19 @@ def row(rec: dict) -> str:
             worst = (e, key)
     n = len(done)
     loss = "—" if not lost else f"{len(lost)} of {n} ({', '.join(lost)})"
+    flagged = [f"{s:g}" for s, f in zip(rec["speeds"], ism["contact_loss"]) if any(f)]
+    flags = "—" if not flagged else ("all 8" if len(flagged) == len(rec["speeds"]) else ", ".join(flagged))
     err = "n/a" if worst is None else f"{100 * worst[0]:.2f} % (at {worst[1]})"
     ok = "n/a" if worst is None else ("yes" if worst[0] < TARGET else "**no**")
     part = "" if n == len(rec["speeds"]) else f" [{n} of {len(rec['speeds'])} speeds]"
-    return (f"| {rec['file']}{part} | {loss} | {err} | {ok} | {ism['linearisation']} | {ism['modes']} |")
+    return (f"| {rec['file']}{part} | {loss} | {flags} | {err} | {ok} | {ism['linearisation']} | {ism['modes']} |")
 
 
 def table(out: Path, files: list[str]) -> str:
-    head = ("| file | speeds with contact loss (Newmark) [rad/s] | max \\|SF_ISM/SF_NM − 1\\| with full contact "
-            "| < 3 % | auto picked | modes |\n| --- | --- | --- | --- | --- | --- |")
+    head = ("| file | speeds with contact loss (Newmark) [rad/s] | ISM `contact_loss` at | max \\|SF_ISM/SF_NM − 1\\| "
+            "with full contact | < 3 % | auto picked | modes |\n| --- | --- | --- | --- | --- | --- | --- |")
     rows = [row(json.loads((out / f"{f}.json").read_text())) if (out / f"{f}.json").exists()
-            else f"| {f} | not measured | | | | |" for f in files]
+            else f"| {f} | not measured | | | | | |" for f in files]
     return "\n".join([head, *rows])
 
 
