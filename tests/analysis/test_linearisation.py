@@ -90,7 +90,7 @@ def test_default_run_matches_contact_newmark_at_8_speeds(name):
     per-cell on helical ones), unfiltered ISM. Newmark: its defaults (one step per sample,
     Δt = T/N), ``contact=True``, ``stability=False``. Tolerance 3 % on SF(TE) (issue 13 item 2).
     Measured (§0.4): 0.72 / 0.66 / 0.32 / 0.47 % on the single-stage spur, pitch-error, short-relief
-    (600 rad/s) and helical units, 2.63 % (type B spur, at 1200 rad/s) and TYPEB_HELICAL.
+    (600 rad/s) and helical units, 2.63 % (type B spur, at 1200 rad/s) and 0.82 % (type B helical, at 1000 rad/s).
     """
     speeds = FULL_CONTACT[name]
     nm = gf.run(name, speeds, solver="newmark", stability=False)
