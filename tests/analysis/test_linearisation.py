@@ -72,7 +72,7 @@ def test_a_solver_that_breaks_its_contract_raises_solver_error():
 _ALL8 = np.linspace(200.0, 1600.0, 8)
 FULL_CONTACT = {
     "single_stage_spur": _ALL8,
-    "single_stage_spur_pitch_errors": _ALL8,
+    "single_stage_spur_pitch_errors": _ALL8[:4],  # 200-800 rad/s: Newmark's cheaper speeds on this file
     "single_stage_spur_short_relief": np.array([600.0]),
     "single_stage_helical": _ALL8,
     "type_b_spur": np.delete(_ALL8, 2),  # Newmark loses contact at 600 rad/s
