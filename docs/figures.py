@@ -2,8 +2,12 @@
 
 ``python docs/figures.py [--only NAME ...] [--numbers out.json]`` (matplotlib, Agg).
 Each figure function also returns the numbers quoted in validation.md; they are
-printed and, with ``--numbers``, written to a JSON file. Full run: a few minutes
-on 2 cores (the type A Newmark sweeps dominate).
+printed and, with ``--numbers``, written to a JSON file. The figures live in
+figures_dynamics.py (Newmark / unreduced comparisons) and figures_static.py (ISM-only,
+quasi-static, modal), with helpers in figures_common.py. ``ism-newmark`` takes the type A/B
+Newmark points from benchmarks/reference/item2/ (run benchmarks/reference/item2_table.py
+first, else it runs them). Measured on the shared machine at load ≈ 15 (issue 13, fourth
+session): misalignment 41 min, damping005 9 min, relief 3.3 min, the others ≤ 1.6 min each.
 """
 
 import argparse
