@@ -10,6 +10,8 @@ and no widget; :meth:`BranchState.view` lays out the tab.
 
 from __future__ import annotations
 
+import logging
+import time
 from functools import partial
 from typing import Any
 
@@ -18,9 +20,11 @@ import param
 import xarray as xr
 
 from .. import InputError
-from .runs import MAX_SPEED, MAX_SPEEDS
+from .runs import MAX_SPEED, MAX_SPEEDS, RunState, page_poster
 
 __all__ = ["BranchState", "branch_job", "branch_solvers"]
+
+LOG = logging.getLogger("gearframe.dashboard")
 
 RPM = 60.0 / (2.0 * np.pi)  # rad/s -> rpm
 
@@ -48,16 +52,20 @@ def branch_job(model: Any, start: float, stop: float, n_sweep: int, solver: str,
     from ..analysis.continuation import continuation
     from ..api import run
 
+    t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         out: dict[str, xr.Dataset | None] = {"branch": continuation(model, speed=(start, stop), solver=solver,
                                                                     **opts), "up": None, "down": None}
+        t1 = time.perf_counter()
         if n_sweep > 0:
             lo, hi = sorted((start, stop))
             speeds = np.linspace(lo, hi, int(n_sweep))
             for d in ("up", "down"):
                 out[d] = run(model, speeds, solver=solver, direction=d, **opts)
                 out[d].attrs["direction"] = d
+    out["branch"].attrs["elapsed_s"] = round(t1 - t0, 3)  # the worker's wall times (server log, status)
+    out["branch"].attrs["sweeps_elapsed_s"] = round(time.perf_counter() - t1, 3)
     return out
 
 
@@ -86,17 +94,24 @@ class BranchState(param.Parameterized):
         self.reset()
 
     def reset(self) -> None:
-        """A new model: forget the branch, start from the model's speed range and meshes."""
+        """A new model: forget the branch, start from the model's speed range and meshes. An edit of
+        the same model (the torque box, a deviation: the explorer's key unchanged) keeps the range and
+        mesh picked here: the torque is typically changed after the range."""
         m = self.explorer.model
         meshes = [] if m is None else [mm.name for mm in m.spec.meshes]
+        key = getattr(self.explorer, "system", None)
+        same = key is not None and key == getattr(self, "_key", None) and self.mesh in meshes
+        self._key = key
         self.param.mesh.objects = meshes
         with param.parameterized.batch_call_watchers(self):
-            self.mesh = meshes[0] if meshes else None
-            if m is not None and m.spec.meshes:
-                sp = m.spec.operation.speed
-                self.start, self.stop = float(sp.start), float(sp.stop)
+            if not same:
+                self.mesh = meshes[0] if meshes else None
+                if m is not None and m.spec.meshes:
+                    sp = m.spec.operation.speed
+                    self.start, self.stop = float(sp.start), float(sp.stop)
             self.branch = self.up = self.down = None
-            self.status = ""
+            if not self.running:
+                self.status = ""
 
     def check(self) -> str:
         """'' when the inputs are valid, else the message the tab shows."""
@@ -153,6 +168,8 @@ class BranchState(param.Parameterized):
         args = (model, float(self.start), float(self.stop), int(self.n_sweep), self.solver, self.options())
         self.param.update(running=True, status=f"following the branch {self.start:g} → {self.stop:g} rad/s "
                                                f"with {self.solver} (continuation in the server's pool)…")
+        t0 = time.perf_counter()
+        LOG.info("branch %g -> %g rad/s, %d overlay speeds, %s %s: submitted", *args[1:])
         fut = shared_pool().submit(branch_job, *args)
         self._future = fut
         if blocking:
@@ -161,11 +178,12 @@ class BranchState(param.Parameterized):
             except Exception as exc:
                 self._fail(exc)
             return {"branch": self.branch, "up": self.up, "down": self.down}
-        doc = self.explorer._curdoc()
-        post = partial(self.explorer._post, doc)
+        # the pool's callback thread may not touch the document: page_poster hands over to the loop
+        post = page_poster(RunState._curdoc())
 
         def done(f: Any) -> None:
             exc = f.exception()
+            LOG.info("branch job back after %.1f s (%s)", time.perf_counter() - t0, "failed" if exc else "ok")
             post(partial(self._fail, exc) if exc is not None else partial(self._done, f.result()))
 
         fut.add_done_callback(done)
@@ -189,7 +207,9 @@ class BranchState(param.Parameterized):
             self.branch, self.up, self.down = br, out["up"], out["down"]
             self.running = False
             self.status = (f"done: {br.sizes['point']} points, {int((~br.stable.values).sum())} unstable, "
-                           f"{br.attrs.get('status', '')}; folds at {fmt(folds)}; period doublings at {fmt(pds)}")
+                           f"{br.attrs.get('status', '')}; folds at {fmt(folds)}; period doublings at {fmt(pds)}"
+                           f" (continuation {br.attrs.get('elapsed_s', 0.0):.0f} s, run-up/run-down "
+                           f"{br.attrs.get('sweeps_elapsed_s', 0.0):.0f} s)")
 
     def plot(self) -> Any:
         """The branch view (:func:`~gearframe.results.branch_hv.branch_plot`) of the current results."""
@@ -228,7 +248,8 @@ class BranchState(param.Parameterized):
             w.Select.from_param(self.param.solver, name="Solver (continuation)"), torque,
             pn.Row(w.FloatInput.from_param(self.param.start, name="Branch from [rad/s]", css_classes=["gf-br-a"]),
                    w.FloatInput.from_param(self.param.stop, name="to [rad/s]", css_classes=["gf-br-b"])),
-            w.IntInput.from_param(self.param.n_sweep, name="Speeds of the run-up / run-down overlay (0: none)"),
+            w.IntInput.from_param(self.param.n_sweep, name="Speeds of the run-up / run-down overlay (0: none)",
+                                 css_classes=["gf-br-n"]),
             w.Select.from_param(self.param.mesh, name="Mesh"), go,
             pn.pane.Markdown(self.param.status, css_classes=["gf-branch-status"]),
             pn.pane.Markdown("Harmonic balance through contact loss, pseudo-arclength continuation in speed "

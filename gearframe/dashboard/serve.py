@@ -44,6 +44,19 @@ def serve_panel_css_locally() -> None:
     panel.theme.base.patch_stylesheet = patch_local
 
 
+def _log_to_stderr() -> None:
+    """The dashboard's timings (``gearframe.dashboard`` logger, INFO) in the server's log."""
+    import logging
+
+    log = logging.getLogger("gearframe.dashboard")
+    if not log.handlers:
+        h = logging.StreamHandler()
+        h.setFormatter(logging.Formatter("%(asctime)s gearframe.dashboard %(message)s"))
+        log.addHandler(h)
+        log.setLevel(logging.INFO)
+        log.propagate = False
+
+
 def servable_page(argv: Sequence[str] = ()):  # noqa: ANN201 (a Panel template)
     """Load the Panel/HoloViews extensions, build an :class:`Explorer` and mark its page servable.
 
@@ -60,6 +73,8 @@ def servable_page(argv: Sequence[str] = ()):  # noqa: ANN201 (a Panel template)
     pn.extension("tabulator", notifications=False, sizing_mode="stretch_width")
     hv.extension("bokeh", logo=False)
     from .pool import warm_pool
+
+    _log_to_stderr()
 
     warm_pool()
     file = next((a for a in argv if not a.startswith("-")), None)

@@ -10,6 +10,7 @@ import re
 import time
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import pytest
 
 import gearframe as gf
@@ -18,7 +19,7 @@ from gearframe.io import to_toml
 from .test_dashboard_browser import _clean, _tab, _text, open_logged_page, server, shots  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
 
-pytestmark = [pytest.mark.timeout(900), pytest.mark.browser, pytest.mark.slow]
+pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
 
 
 @pytest.fixture(scope="module")
@@ -77,17 +78,49 @@ def _set(p, css: str, value: str) -> None:
     p.wait_for_timeout(400)
 
 
-@pytest.mark.xfail(strict=False, reason="open (issue 16): after the converged-shaft default the branch does not reach "
-                   "'done' within 800 s in the browser even for the uploaded one-element model (the same continuation "
-                   "through the dashboard state takes ~90 s: tests/dashboard/test_dashboard_branch_svg.py); cause not found")
+def _legend_points(p, label: str) -> list[list[float]]:
+    """x of the glyphs behind each legend entry named ``label`` in the browser's documents."""
+    return p.evaluate("""(label) => { const out = []; const name = (l) => typeof l === "string" ? l
+            : (l && (l.value !== undefined ? l.value : l.field));
+        for (const d of window.Bokeh.documents) for (const m of d.all_models) {
+            if (m.type !== "LegendItem" && m.constructor.name !== "LegendItem") continue;
+            if (name(m.label) !== label) continue;
+            for (const r of m.renderers) { const data = r.data_source.data;
+                const v = data instanceof Map ? data.get("branch_x") : data["branch_x"];
+                if (v) out.push(Array.from(v)); } }
+        return out; }""", label)
+
+
+def _reference_branch(raw: dict, out: dict) -> None:
+    """The same branch through the dashboard state (what test_dashboard_branch_svg checks), in the
+    test process while the served page computes it."""
+    from gearframe.dashboard import Explorer
+
+    try:
+        app = Explorer(system="single_stage_spur_long_relief", speed_count=4)
+        assert app.load_bytes(to_toml(raw).encode(), "long_relief_one_element.toml"), app.error
+        assert app.set_torque(75.0), app.error
+        app.nonlinear.param.update(start=315.0, stop=335.0, n_sweep=3)
+        app.nonlinear.run(blocking=True)
+        out["status"], out["branch"] = app.nonlinear.status, app.nonlinear.branch
+    except BaseException as exc:  # noqa: BLE001 (reported by the test)
+        out["error"] = exc
+
+
 def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     # the long-relief unit with one element per shaft segment and 25 modes, uploaded: the model whose
     # folds tests/analysis/test_continuation.py measured (with the converged-shaft default of issue 13
-    # and its 40 modes the branch takes over 800 s on a loaded machine)
+    # the branch takes several times longer)
+    import threading
+
     raw = copy.deepcopy(gf.load("single_stage_spur_long_relief").raw)
     for sh in raw["shafts"]:
         sh["elements_per_segment"] = 1
     raw["solver"]["modes"] = 25
+    ref: dict = {}
+    worker = threading.Thread(target=_reference_branch, args=(raw, ref), daemon=True)
+    worker.start()
+    t_start = time.monotonic()
     pg.locator(".gf-upload input[type=file]").set_input_files(
         files=[{"name": "long_relief_one_element.toml", "mimeType": "application/toml",
                 "buffer": to_toml(raw).encode()}])
@@ -95,18 +128,40 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
     _tab(pg, "Nonlinear")
     pg.locator(".gf-br-torque input").wait_for(timeout=30_000)
-    _set(pg, ".gf-br-torque", "75")
-    pg.wait_for_timeout(3000)  # the edited model is re-validated and loaded
     _set(pg, ".gf-br-a", "315")
     _set(pg, ".gf-br-b", "335")
+    _set(pg, ".gf-br-n", "3")
+    _set(pg, ".gf-br-torque", "75")  # an edit of the model: the range picked above stays
+    pg.wait_for_timeout(3000)  # the edited model is re-validated and loaded
     pg.locator(".gf-branch-go button").click()
-    deadline = time.monotonic() + 800
+    deadline = time.monotonic() + 60
+    while "following the branch" not in _bokeh_texts(pg, "gf-branch-status"):
+        assert time.monotonic() < deadline, _bokeh_texts(pg, "gf-branch-status")
+        pg.wait_for_timeout(250)
+    assert "315 → 335 rad/s" in _bokeh_texts(pg, "gf-branch-status")
+    t_click = time.monotonic()
+    deadline = t_click + 400
     while "done:" not in _bokeh_texts(pg, "gf-branch-status"):
         assert time.monotonic() < deadline, _bokeh_texts(pg, "gf-branch-status")
         pg.wait_for_timeout(1000)
-    assert "folds at" in _bokeh_texts(pg, "gf-branch-status")
+    status = _bokeh_texts(pg, "gf-branch-status")
+    t_done = time.monotonic()
     pg.locator(".gf-branch canvas").first.wait_for(timeout=60_000)
-    pg.wait_for_timeout(2000)
+    deadline = time.monotonic() + 60
+    while not _legend_points(pg, "fold"):
+        assert time.monotonic() < deadline, "no fold markers in the browser"
+        pg.wait_for_timeout(250)
+    print(f"\nNonlinear tab: upload to click {t_click - t_start:.1f} s, click to 'done' {t_done - t_click:.1f} s, "
+          f"drawn {time.monotonic() - t_done:.1f} s later; {status}")
+    pg.wait_for_timeout(1000)
     pg.screenshot(path=str(shots / "dashboard-nonlinear.png"), full_page=True)
     assert sum(_column_lengths(pg, "branch_y")) > 20  # the branch's points reached the browser
+    worker.join(400)
+    assert "error" not in ref and "branch" in ref, ref
+    br = ref["branch"]
+    folds = np.sort(br.speed.values[br.bifurcation.values == "fold"])
+    assert folds.size == 2 and 310 < folds[0] < 325 < folds[1] < 335  # test_continuation.py's band
+    drawn = np.sort(np.concatenate([np.asarray(v, float) for v in _legend_points(pg, "fold")]))
+    np.testing.assert_allclose(drawn, folds, rtol=1e-9)  # the same two folds, drawn where they were computed
+    assert f"folds at {folds[0]:.1f}, {folds[1]:.1f} rad/s" in status, status
     _clean(pg)
