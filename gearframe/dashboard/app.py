@@ -149,7 +149,6 @@ class Explorer(Views, pn.viewable.Viewer):
         self.difference_pane = _hv_pane("gf-difference", 260)
         self.nonlinear = BranchState(self)  # the Nonlinear tab (nonlinear.py)
         self.svg_select, self.svg_download = svg_widgets(self)  # any plot as SVG (svgexport.py)
-        self._taps: list = []
         self._sync_error()
         self._sync_progress()
         self._refresh_model_widgets()
@@ -246,7 +245,6 @@ class Explorer(Views, pn.viewable.Viewer):
         has = self.result is not None
         for d in self.downloads:
             d.disabled = not has
-        self._taps = []
         self.live.reset_marker(self.selected_speed, self.speed_unit)
         if not has:
             empty = hv.Curve([], "sf_speed", "sf_te").opts(responsive=True, min_height=300,
@@ -271,13 +269,9 @@ class Explorer(Views, pn.viewable.Viewer):
 
     def _tappable(self, obj: hv.Overlay) -> hv.Overlay:
         """The plot with the selected speed as a red dotted line (a Bokeh Span the tap moves: nothing
-        else is sent) and a Tap stream that selects the nearest speed."""
+        else is sent); a tap (Bokeh's Tap event, ``live.py``) selects the nearest computed speed."""
         f = plots.speed_factor(self.speed_unit)
-        obj = obj.opts(hooks=[self.live.marker_hook()])
-        tap = hv.streams.Tap(source=obj, x=None, y=None)
-        tap.add_subscriber(lambda x=None, y=None: self.select_speed(None if x is None else x / f))
-        self._taps.append(tap)
-        return obj
+        return obj.opts(hooks=[self.live.marker_hook(lambda x: self.select_speed(x / f))])
 
     @param.depends("selected_speed", "freq_unit", watch=True)
     def _refresh_selected(self) -> None:

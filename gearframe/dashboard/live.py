@@ -11,6 +11,14 @@ on a loaded 2-core machine, seconds more in the browser. Here
 * the selected-speed line of the SF(TE) / dynamic-factor plots is a Bokeh ``Span`` added by a
   HoloViews hook when the plot renders; a tap moves it (one number).
 
+Session 4 (tap in the browser 0.78 s → see docs/dashboard.md): the same hook makes the tap a
+native Bokeh ``Tap`` event handled with the document locked, so the selection, the spectrum, the
+DTE and the lines go out in one patch (the HoloViews ``Tap`` stream took two more loop ticks and
+two more patches toggling the page's busy spinner); the ``Span`` is drawn at the ``overlay``
+level, so moving it repaints only the plots' overlay canvas (not their curves, axes, text); and
+the ``TapTool`` is dropped (it selected the tapped curve, re-drawing the plot with the other
+glyphs dimmed).
+
 The HoloViews functions of :mod:`.plots` stay what notebooks and the HTML export use.
 """
 
@@ -22,7 +30,8 @@ from typing import Any
 import numpy as np
 import panel as pn
 import xarray as xr
-from bokeh.models import ColumnDataSource, HoverTool, LabelSet, Legend, LegendItem, Range1d, Span
+from bokeh.events import Tap
+from bokeh.models import ColumnDataSource, HoverTool, LabelSet, Legend, LegendItem, Range1d, Span, TapTool
 from bokeh.plotting import figure
 
 from ..results import postprocess as pp
@@ -138,9 +147,11 @@ class SpeedViews:
                                            css_classes=["gf-spectrum"])
         self.dte_pane = pn.pane.Bokeh(None, sizing_mode="stretch_width", min_height=300, css_classes=["gf-dte"])
         self.spans: list[Span] = []
+        self.tap_figures: list[Any] = []  # the figures whose Tap event selects a speed
         self._ds: xr.Dataset | None = None  # the result the figures were built for
         self._built: tuple[Any, Any] | None = None  # (spectrum, DTE) figures with their sources
         self._location: float | None = None
+        self._locked = False  # in a Bokeh event callback: the document is locked, change it now
 
     def clear(self) -> None:
         self.spectrum_pane.object = self.dte_pane.object = None
@@ -159,13 +170,14 @@ class SpeedViews:
             for span in spans:
                 span.update(location=0.0 if loc is None else loc, visible=loc is not None)
 
+        apply = (lambda _model, fn: fn()) if self._locked else in_document
         if self._ds is not ds or self._built is None:
             self._built = (spectrum_figure(ds, at, shaft_orders, speed_unit=speed_unit, freq_unit=freq_unit),
                            dte_figure(ds, at, speed_unit))
             self.spectrum_pane.object, self.dte_pane.object = self._built[0][0], self._built[1][0]
             self._ds = ds
             if spans:
-                in_document(spans[0], move)
+                apply(spans[0], move)
             return
         spec, dte = self._built
 
@@ -174,24 +186,42 @@ class SpeedViews:
             update_dte(dte, ds, at, speed_unit)
             move()
 
-        in_document(spec[0], update)
+        apply(spec[0], update)
+
+    def tapped(self, select: Callable[[float], Any], x: float | None) -> None:
+        """A tap at ``x`` (plot units) on a speed plot: ``select(x)`` with the views changed at once
+        (a Bokeh event callback runs with the document locked: one patch goes out)."""
+        if x is None or not np.isfinite(x):
+            return
+        self._locked = True
+        try:
+            select(float(x))
+        finally:
+            self._locked = False
 
     # ------------------------------------------------------------------ selected-speed line
 
     def reset_marker(self, speed: float | None, speed_unit: str) -> None:
         """Forget the lines of replaced plots; new ones start at ``speed`` [rad/s] (None: hidden)."""
         self.spans = []
+        self.tap_figures = []
         self._location = None if speed is None else float(speed) * speed_factor(speed_unit)
 
-    def marker_hook(self) -> Callable[[Any, Any], None]:
-        """A HoloViews hook that adds the selected-speed line (red, dotted) to the rendered figure."""
+    def marker_hook(self, on_tap: Callable[[float], Any] | None = None) -> Callable[[Any, Any], None]:
+        """A HoloViews hook that adds the selected-speed line (red, dotted, overlay level) to the rendered
+        figure and, with ``on_tap``, calls ``on_tap(x)`` (x in plot units) on a tap of that figure."""
         def add_span(plot: Any, _element: Any) -> None:
             fig = plot.state
             if any("gf-selected-speed" in r.tags for r in fig.center if isinstance(r, Span)):
                 return  # a re-render of the same figure
             loc = self._location
             span = Span(location=0.0 if loc is None else loc, dimension="height", line_color="red",
-                        line_dash="dotted", line_width=2, visible=loc is not None, tags=["gf-selected-speed"])
+                        line_dash="dotted", line_width=2, visible=loc is not None, tags=["gf-selected-speed"],
+                        level="overlay")
             fig.add_layout(span)
             self.spans.append(span)
+            if on_tap is not None:
+                fig.on_event(Tap, lambda event: self.tapped(on_tap, event.x))
+                fig.toolbar.tools = [t for t in fig.toolbar.tools if not isinstance(t, TapTool)]
+                self.tap_figures.append(fig)
         return add_span

@@ -167,7 +167,8 @@ class BranchState(param.Parameterized):
 
         args = (model, float(self.start), float(self.stop), int(self.n_sweep), self.solver, self.options())
         self.param.update(running=True, status=f"following the branch {self.start:g} → {self.stop:g} rad/s "
-                                               f"with {self.solver} (continuation in the server's pool)…")
+                                               f"at {self._torque():g} N·m with {self.solver}, "
+                                               f"{args[-1]['modes']} modes (continuation in the server's pool)…")
         t0 = time.perf_counter()
         LOG.info("branch %g -> %g rad/s, %d overlay speeds, %s %s: submitted", *args[1:])
         fut = shared_pool().submit(branch_job, *args)

@@ -73,9 +73,21 @@ def test_sweep_dataset_and_plots(ran):
 
 
 def test_tap_selects_nearest_computed_speed(ran):
-    for tap in ran._taps:
-        tap.event(x=510.0, y=0.0)
+    from bokeh.document import Document
+    from bokeh.events import Tap
+    from bokeh.models import TapTool
+
+    doc = Document()
+    doc.add_root(ran.sweep_view().get_root(doc))  # rendered: the hooks register the Tap handlers
+    figs = ran.live.tap_figures
+    assert len(figs) == 3  # SF(TE), SF(te_total), dynamic factor
+    for k, fig in enumerate(figs):
+        ran.select_speed(1500.0)
+        fig._trigger_event(Tap(fig, x=510.0 + k, y=0.0))  # what the browser sends on a click
         assert ran.selected_speed == pytest.approx(500.0)
+        assert not any(isinstance(t, TapTool) for t in fig.toolbar.tools)  # no glyph selection on a click
+    assert all(s.location == pytest.approx(500.0) and s.level == "overlay" for s in ran.live.spans)
+    assert ran.spectrum_pane.object.title.text == "DTE spectrum at 500.0 rad/s"
     assert ran.select_speed(1490) == pytest.approx(1500.0)
     assert "500.0" in ran.spectrum_plot(speed=505).label or "500.0" in ran.spectrum_plot(speed=505).opts["title"]
 

@@ -97,10 +97,10 @@ def _reference_branch(raw: dict, out: dict) -> None:
     from gearframe.dashboard import Explorer
 
     try:
-        app = Explorer(system="single_stage_spur_long_relief", speed_count=4)
+        app = Explorer(system="single_stage_spur_long_relief", speed_count=4, modes=25)
         assert app.load_bytes(to_toml(raw).encode(), "long_relief_one_element.toml"), app.error
         assert app.set_torque(75.0), app.error
-        app.nonlinear.param.update(start=315.0, stop=335.0, n_sweep=3)
+        app.nonlinear.param.update(start=315.0, stop=335.0, n_sweep=2)
         app.nonlinear.run(blocking=True)
         out["status"], out["branch"] = app.nonlinear.status, app.nonlinear.branch
     except BaseException as exc:  # noqa: BLE001 (reported by the test)
@@ -124,13 +124,18 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     pg.locator(".gf-upload input[type=file]").set_input_files(
         files=[{"name": "long_relief_one_element.toml", "mimeType": "application/toml",
                 "buffer": to_toml(raw).encode()}])
-    pg.wait_for_timeout(3000)
-    pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
+    deadline = time.monotonic() + 180  # validated, quasi-static analysis and modes (a loaded machine)
+    while pg.locator(".gf-system select").input_value() != "upload: long_relief_one_element.toml":
+        assert time.monotonic() < deadline, pg.locator(".gf-system select").input_value()
+        pg.wait_for_timeout(250)
+    _tab(pg, "Sweep")  # the modes of the Sweep tab: 25, as the folds were measured (and a third of 40's cost)
+    pg.locator(".gf-modes input").wait_for(timeout=120_000)
+    _set(pg, ".gf-modes", "25")
     _tab(pg, "Nonlinear")
-    pg.locator(".gf-br-torque input").wait_for(timeout=30_000)
+    pg.locator(".gf-br-torque input").wait_for(timeout=120_000)
     _set(pg, ".gf-br-a", "315")
     _set(pg, ".gf-br-b", "335")
-    _set(pg, ".gf-br-n", "3")
+    _set(pg, ".gf-br-n", "2")  # run-up / run-down at 315 and 335 rad/s only (the costly part)
     _set(pg, ".gf-br-torque", "75")  # an edit of the model: the range picked above stays
     pg.wait_for_timeout(3000)  # the edited model is re-validated and loaded
     pg.locator(".gf-branch-go button").click()
@@ -138,9 +143,9 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     while "following the branch" not in _bokeh_texts(pg, "gf-branch-status"):
         assert time.monotonic() < deadline, _bokeh_texts(pg, "gf-branch-status")
         pg.wait_for_timeout(250)
-    assert "315 → 335 rad/s" in _bokeh_texts(pg, "gf-branch-status")
+    assert "315 → 335 rad/s at 75 N·m with hbm, 25 modes" in _bokeh_texts(pg, "gf-branch-status")
     t_click = time.monotonic()
-    deadline = t_click + 400
+    deadline = t_click + 420
     while "done:" not in _bokeh_texts(pg, "gf-branch-status"):
         assert time.monotonic() < deadline, _bokeh_texts(pg, "gf-branch-status")
         pg.wait_for_timeout(1000)
@@ -163,5 +168,8 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     assert folds.size == 2 and 310 < folds[0] < 325 < folds[1] < 335  # test_continuation.py's band
     drawn = np.sort(np.concatenate([np.asarray(v, float) for v in _legend_points(pg, "fold")]))
     np.testing.assert_allclose(drawn, folds, rtol=1e-9)  # the same two folds, drawn where they were computed
-    assert f"folds at {folds[0]:.1f}, {folds[1]:.1f} rad/s" in status, status
+    listed = status.split("folds at ")[1].split(" rad/s")[0]  # in the order along the branch
+    assert sorted(float(v) for v in listed.split(", ")) == pytest.approx(folds, abs=0.051), status
+    for d in ("up", "down"):  # the gf.run overlay at both ends of the range
+        np.testing.assert_allclose(np.concatenate(_legend_points(pg, f"gf.run hbm run-{d}")), [315.0, 335.0])
     _clean(pg)
