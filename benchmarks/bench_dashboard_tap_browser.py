@@ -1,6 +1,8 @@
 """Issue 16 (tap latency, session 4): one tap on SF(TE) in headless Debian chromium, in phases.
 
-Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 9] [--busy]``.
+Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 9] [--busy] [--before DIR]``.
+``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``)
+in the same run, one server after the other, and print the ratio.
 
 Serves the explorer (``panel serve dashboards/explorer.py``), runs an 8-speed sweep of
 single_stage_spur in one page, then taps the SF(TE) plot at different speeds. The page itself
@@ -58,13 +60,15 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _serve() -> tuple[subprocess.Popen, str, Path]:
+def _serve(root: Path = ROOT) -> tuple[subprocess.Popen, str, Path]:
+    """``panel serve`` of ``root``'s explorer, importing gearframe from ``root``."""
     port = _free_port()
     log = Path(os.environ.get("TMPDIR", "/tmp")) / f"gearframe-tap-bench-{port}.log"
-    proc = subprocess.Popen([sys.executable, "-m", "panel", "serve", str(ROOT / "dashboards" / "explorer.py"),
+    env = {**os.environ, "PYTHONPATH": str(root), "OMP_NUM_THREADS": "1"}
+    proc = subprocess.Popen([sys.executable, "-m", "panel", "serve", str(root / "dashboards" / "explorer.py"),
                              "--port", str(port), "--address", "127.0.0.1",
                              "--allow-websocket-origin", f"127.0.0.1:{port}"],
-                            cwd=ROOT, stdout=log.open("w"), stderr=subprocess.STDOUT)
+                            cwd=root, env=env, stdout=log.open("w"), stderr=subprocess.STDOUT)
     t0 = time.monotonic()
     while True:
         try:
@@ -121,46 +125,72 @@ def tap_phases(pg, n: int) -> list[dict[str, float]]:
     return out
 
 
+def measure(b, root: Path, taps: int, busy: bool) -> dict[str, list[dict[str, float]]]:
+    """Serve ``root``, sweep 8 speeds, tap (and again while another page sweeps, with ``busy``)."""
+    proc, url, log = _serve(root)
+    rows: dict[str, list[dict[str, float]]] = {}
+    try:
+        pg = b.new_page(viewport={"width": 1600, "height": 1100})
+        pg.goto(url, wait_until="load", timeout=120_000)
+        pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
+        _sweep(pg, 8)
+        pg.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
+        pg.wait_for_timeout(1500)
+        rows["idle"] = tap_phases(pg, taps)
+        if busy:
+            other = b.new_page(viewport={"width": 1600, "height": 1100})
+            other.goto(url, wait_until="load", timeout=120_000)
+            other.wait_for_selector(".gf-overview canvas", timeout=120_000)
+            other.locator(".gf-system select").select_option("type_a_spur")
+            other.wait_for_timeout(20_000)
+            _sweep(other, 160, "speeds (", 300)
+            rows["while another session sweeps"] = tap_phases(pg, taps)
+            other.close()
+        pg.close()
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    return rows
+
+
+def _summary(r: list[dict[str, float]]) -> dict[str, float]:
+    return {k: statistics.median(x[k] for x in r) for k in ("wall", "round_trip", "render", "total")}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--taps", type=int, default=9)
     ap.add_argument("--busy", action="store_true", help="a second session sweeps type A (160 speeds) meanwhile")
+    ap.add_argument("--before", type=Path, default=None, help="an older source tree to serve in the same run")
     a = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
-    proc, url, log = _serve()
-    try:
-        with sync_playwright() as p:
-            b = p.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS, headless=True)
-            pg = b.new_page(viewport={"width": 1600, "height": 1100})
-            pg.goto(url, wait_until="load", timeout=120_000)
-            pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
-            _sweep(pg, 8)
-            pg.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
-            pg.wait_for_timeout(1500)
-            rows = {"idle": tap_phases(pg, a.taps)}
-            if a.busy:
-                other = b.new_page(viewport={"width": 1600, "height": 1100})
-                other.goto(url, wait_until="load", timeout=120_000)
-                other.wait_for_selector(".gf-overview canvas", timeout=120_000)
-                other.locator(".gf-system select").select_option("type_a_spur")
-                other.wait_for_timeout(20_000)
-                _sweep(other, 160, "speeds (", 300)
-                rows["busy"] = tap_phases(pg, a.taps)
-            b.close()
-    finally:
-        proc.terminate()
-        proc.wait(10)
-    for name, r in rows.items():
-        if not r:
-            print(f"{name}: no complete tap")
-            continue
-        med = {k: statistics.median(x[k] for x in r) for k in ("wall", "round_trip", "render", "total")}
-        print(f"{name} (load {os.getloadavg()[0]:.1f}, {len(r)} taps): click to painted median {med['total']:.3f} s "
-              f"(max {max(x['total'] for x in r):.3f}) = round trip {med['round_trip']:.3f} s + browser render "
-              f"{med['render']:.3f} s; Playwright wall {med['wall']:.3f} s; document events per tap "
-              f"{statistics.median(x['events'] for x in r):.0f}")
-    print(f"server log: {log}")
+    trees = ([("before", a.before.resolve())] if a.before else []) + [("now", ROOT)]
+    res: dict[str, dict[str, list[dict[str, float]]]] = {}
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS, headless=True)
+        for name, root in trees:
+            res[name] = measure(b, root, a.taps, a.busy)
+        b.close()
+    for name, rows in res.items():
+        for case, r in rows.items():
+            if not r:
+                print(f"{name}, {case}: no complete tap")
+                continue
+            m = _summary(r)
+            print(f"{name}, {case} ({len(r)} taps): click to painted median {m['total']:.3f} s (max "
+                  f"{max(x['total'] for x in r):.3f}) = round trip {m['round_trip']:.3f} s + browser render "
+                  f"{m['render']:.3f} s; Playwright wall {m['wall']:.3f} s; document events per tap "
+                  f"{statistics.median(x['events'] for x in r):.0f}")
+    if "before" in res:
+        for case in res["now"]:
+            if res["before"].get(case) and res["now"][case]:
+                print(f"ratio before/now, {case}: "
+                      f"{_summary(res['before'][case])['total'] / _summary(res['now'][case])['total']:.2f}x")
+    print(f"load average {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -116,7 +116,8 @@ class Explorer(Views, pn.viewable.Viewer):
         self.progress_bar = pn.indicators.Progress(value=0, max=100, sizing_mode="stretch_width",
                                                    bar_color="primary", css_classes=["gf-progress"])
         self.status_text = pn.pane.Markdown("", css_classes=["gf-status"], sizing_mode="stretch_width")
-        self.selected_text = pn.pane.Markdown("", css_classes=["gf-selected"])
+        # plain HTML, one line of fixed height: a tap re-renders no Markdown and moves nothing on the page
+        self.selected_text = pn.pane.HTML("", css_classes=["gf-selected"], height=24, sizing_mode="stretch_width")
         self.clear_ref_button = btn(w.Button, "Clear reference", "light")
         self.clear_ref_button.on_click(lambda _e: self.clear_reference())
         self.dev_add_model = named(w.Select, "Add deviation", options=list(deviation_templates()),
@@ -277,8 +278,8 @@ class Explorer(Views, pn.viewable.Viewer):
     def _refresh_selected(self) -> None:
         s = self.selected_speed
         self.selected_text.object = ("" if s is None else
-                                     f"Selected speed: **{s * plots.speed_factor(self.speed_unit):.1f} "
-                                     f"{self.speed_unit}** (click a curve to change)")
+                                     f"Selected speed: <b>{s * plots.speed_factor(self.speed_unit):.1f} "
+                                     f"{self.speed_unit}</b> (click a curve to change)")
         if self.result is None:
             self.live.clear()
             return

@@ -114,7 +114,7 @@ def dte_figure(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> tuple
 def update_dte(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> float:
     """The DTE at the computed speed nearest ``speed`` into ``built = dte_figure(…)``; returns that speed."""
     fig, sources = built
-    one = pp.select_speed(ds, speed)
+    one = pp.select_speed(ds[["dte"]], speed)  # one variable: a tap's cost
     deg = np.degrees(ds.angle.values)
     lo, hi = np.inf, -np.inf
     for m, src in zip(ds.mesh.values, sources):

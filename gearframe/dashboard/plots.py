@@ -197,7 +197,7 @@ def spectrum_lines(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, floa
     """The data of :func:`spectrum`: the computed speed nearest ``speed`` [rad/s] and, per mesh,
     ``mesh``, ``x`` (order, or Hz = order × Ω/2π; meshes offset side by side), ``amp`` (|DTE| [µm],
     mean set to 0) and its ``n_labels`` largest named lines ``lx``, ``ly``, ``text``."""
-    one = pp.select_speed(ds, speed)
+    one = pp.select_speed(ds[["dte_spectrum"]], speed)  # one variable: a tap's cost (not all ~70 of them)
     s = float(one.speed)
     orders = ds.order.values.astype(float)
     xf = s / (2 * np.pi) if freq_unit == "Hz" else 1.0

@@ -224,7 +224,7 @@ class ExplorerState(RunState):
         """Select the computed speed nearest ``x`` (what a click on the SF(TE) plot does)."""
         if x is None or self.result is None:
             return None
-        self.selected_speed = float(pp.select_speed(self.result, x).speed)
+        self.selected_speed = float(pp.select_speed(self.result[["speed"]], x).speed)  # the coordinate only
         return self.selected_speed
 
     def tables(self) -> dict[str, pd.DataFrame]:
