@@ -34,6 +34,9 @@ def _init_worker() -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
+_SINGLE_THREAD = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def shared_pool() -> ProcessPoolExecutor:
     """The process pool of this server (created on first use; ``GEARFRAME_DASHBOARD_WORKERS``
     processes, default 1: on a small machine one core stays with the server)."""
@@ -41,6 +44,10 @@ def shared_pool() -> ProcessPoolExecutor:
     with _LOCK:
         if _POOL is None:
             n = max(1, int(os.environ.get("GEARFRAME_DASHBOARD_WORKERS", "1")))
+            # a spawned worker imports numpy (to unpickle _init_worker) before the initializer runs:
+            # the BLAS thread count must be in the environment it inherits
+            for k in _SINGLE_THREAD:
+                os.environ.setdefault(k, "1")
             _POOL = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
                                         initializer=_init_worker)
         return _POOL
