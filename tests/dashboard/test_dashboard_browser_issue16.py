@@ -213,10 +213,11 @@ def test_two_sessions_one_sweeping_other_taps(browser, server, page_a):  # noqa:
         print(f"\ntap latency of session B (click to the spectrum at the new speed): idle median "
               f"{statistics.median(idle):.3f} s; while session A sweeps: median {statistics.median(busy):.3f} s, "
               f"max {max(busy):.3f} s (A still running: {running}; load average {os.getloadavg()[0]:.1f})")
-        # loosely (docs/dashboard.md has the figures): A's sweep, in the pool, adds < 1 s to B's tap, and a
-        # tap takes < 3 s even on a 2-core machine running a dozen other jobs
+        # loosely (docs/dashboard.md has the figures: 0.53 s idle, 0.60 s while A sweeps, at load 10 on
+        # 2 cores): A's sweep, in the pool, adds < 1 s to B's tap, and a tap takes < 1.5 s either way
         assert statistics.median(busy) - statistics.median(idle) < 1.0, (idle, busy)
-        assert statistics.median(idle) < 3.0, idle
+        assert statistics.median(idle) < 1.5, idle
+        assert statistics.median(busy) < 1.5, busy
         # the 160-speed result of A: from "done" to the SF(TE) data and the waterfall image in the browser
         _wait_status(page_a, "done", 1_500_000)
         t0 = time.perf_counter()
