@@ -113,7 +113,8 @@ class Explorer(Views, pn.viewable.Viewer):
         self.progress_bar = pn.indicators.Progress(value=0, max=100, sizing_mode="stretch_width",
                                                    bar_color="primary", css_classes=["gf-progress"])
         self.status_text = pn.pane.Markdown("", css_classes=["gf-status"], sizing_mode="stretch_width")
-        self.selected_text = pn.pane.Markdown("", css_classes=["gf-selected"])
+        # plain HTML, one line of fixed height: a tap re-renders no Markdown and moves nothing on the page
+        self.selected_text = pn.pane.HTML("", css_classes=["gf-selected"], height=24, sizing_mode="stretch_width")
         self.clear_ref_button = btn(w.Button, "Clear reference", "light")
         self.clear_ref_button.on_click(lambda _e: self.clear_reference())
         self.dev_add_model = named(w.Select, "Add deviation", options=list(deviation_templates()),
@@ -146,7 +147,6 @@ class Explorer(Views, pn.viewable.Viewer):
         self.difference_pane = self._hv_pane("gf-difference", 260)
         self.nonlinear = BranchState(self)  # the Nonlinear tab (nonlinear.py)
         self.svg_select, self.svg_download = svg_widgets(self)  # any plot as SVG (svgexport.py)
-        self._taps: list = []
         self._sync_error()
         self._sync_progress()
         self._refresh_model_widgets()
@@ -252,7 +252,6 @@ class Explorer(Views, pn.viewable.Viewer):
         has = self.result is not None
         for d in self.downloads:
             d.disabled = not has
-        self._taps = []
         self.live.reset_marker(self.selected_speed, self.speed_unit)
         if not has:
             empty = hv.Curve([], "sf_speed", "sf_te").opts(responsive=True, min_height=300,
@@ -277,20 +276,16 @@ class Explorer(Views, pn.viewable.Viewer):
 
     def _tappable(self, obj: hv.Overlay) -> hv.Overlay:
         """The plot with the selected speed as a red dotted line (a Bokeh Span the tap moves: nothing
-        else is sent) and a Tap stream that selects the nearest speed."""
+        else is sent); a tap (Bokeh's Tap event, ``live.py``) selects the nearest computed speed."""
         f = plots.speed_factor(self.speed_unit)
-        obj = obj.opts(hooks=[self.live.marker_hook()])
-        tap = hv.streams.Tap(source=obj, x=None, y=None)
-        tap.add_subscriber(lambda x=None, y=None: self.select_speed(None if x is None else x / f))
-        self._taps.append(tap)
-        return obj
+        return obj.opts(hooks=[self.live.marker_hook(lambda x: self.select_speed(x / f))])
 
     @param.depends("selected_speed", "freq_unit", watch=True)
     def _refresh_selected(self) -> None:
         s = self.selected_speed
         self.selected_text.object = ("" if s is None else
-                                     f"Selected speed: **{s * plots.speed_factor(self.speed_unit):.1f} "
-                                     f"{self.speed_unit}** (click a curve to change)")
+                                     f"Selected speed: <b>{s * plots.speed_factor(self.speed_unit):.1f} "
+                                     f"{self.speed_unit}</b> (click a curve to change)")
         if self.result is None:
             self.live.clear()
             return

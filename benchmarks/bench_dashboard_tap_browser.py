@@ -1,0 +1,197 @@
+"""Issue 16 (tap latency, session 4): one tap on SF(TE) in headless Debian chromium, in phases.
+
+Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 9] [--busy] [--before DIR]``.
+``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``)
+in the same run, one server after the other, and print the ratio.
+
+Serves the explorer (``panel serve dashboards/explorer.py``), runs an 8-speed sweep of
+single_stage_spur in one page, then taps the SF(TE) plot at different speeds. The page itself
+records, with ``performance.now()``:
+
+* ``click``: the pointer-up of the tap;
+* ``patch``: the server's change reaching the page's Bokeh document (the spectrum's title at the
+  new speed: it comes in the same message as the spectrum and DTE data);
+* ``paint``: the second animation frame after that (the canvases redrawn and the frame shown).
+
+So ``patch - click`` is the event's round trip (websocket, server work) and ``paint - patch``
+the browser's re-render. ``--busy``: a second page sweeps type A at 160 speeds meanwhile.
+The median of each phase is printed with the load average.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+        "--disable-sync", "--no-first-run"]
+
+#: JS: watch the document; record the tap and the first spectrum title change after it
+HOOK = """() => {
+  const doc = window.Bokeh.documents[0];
+  const t = window.__gf = {click: null, patch: null, paint: null, events: 0};
+  document.addEventListener("pointerup", () => { t.click = performance.now(); t.patch = t.paint = null;
+                                                  t.events = 0; }, true);
+  doc.on_change((ev) => {
+    if (t.click === null) return;
+    t.events += 1;
+    const m = ev.model;
+    if (t.patch === null && m && (m.type === "Title" || m.constructor.name === "Title")
+        && String(m.text).startsWith("DTE spectrum at")) {
+      t.patch = performance.now();
+      requestAnimationFrame(() => requestAnimationFrame(() => { t.paint = performance.now(); }));
+    }
+  }, true);
+}"""
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _serve(root: Path = ROOT) -> tuple[subprocess.Popen, str, Path]:
+    """``panel serve`` of ``root``'s explorer, importing gearframe from ``root``."""
+    port = _free_port()
+    log = Path(os.environ.get("TMPDIR", "/tmp")) / f"gearframe-tap-bench-{port}.log"
+    env = {**os.environ, "PYTHONPATH": str(root), "OMP_NUM_THREADS": "1"}
+    proc = subprocess.Popen([sys.executable, "-m", "panel", "serve", str(root / "dashboards" / "explorer.py"),
+                             "--port", str(port), "--address", "127.0.0.1",
+                             "--allow-websocket-origin", f"127.0.0.1:{port}"],
+                            cwd=root, env=env, stdout=log.open("w"), stderr=subprocess.STDOUT)
+    t0 = time.monotonic()
+    while True:
+        try:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=60):  # noqa: S310 (localhost)
+                break
+        except Exception:
+            if time.monotonic() - t0 > 150 or proc.poll() is not None:
+                proc.kill()
+                raise SystemExit(f"panel serve did not start (log: {log})") from None
+            time.sleep(0.25)
+    return proc, f"http://127.0.0.1:{port}/explorer", log
+
+
+def _status(pg, css: str = "gf-status") -> str:
+    return " ".join(pg.evaluate("""(css) => { const out = []; for (const d of window.Bokeh.documents)
+        for (const m of d.all_models) if (m.css_classes && m.css_classes.includes(css))
+            out.push(String(m.text || '')); return out; }""", css))
+
+
+def _sweep(pg, n: int, wait: str = "done", timeout: float = 600.0) -> None:
+    pg.locator(".bk-tab", has_text="Sweep").first.click()
+    box = pg.locator(".gf-speeds input")
+    box.fill(str(n))
+    box.press("Enter")
+    pg.wait_for_timeout(300)
+    pg.locator(".gf-run button").click()
+    t0 = time.monotonic()
+    while wait not in _status(pg):
+        if time.monotonic() - t0 > timeout:
+            raise SystemExit(f"sweep did not reach {wait!r}: {_status(pg)}")
+        pg.wait_for_timeout(250)
+
+
+def tap_phases(pg, n: int) -> list[dict[str, float]]:
+    """Tap ``n`` times at x fractions of the SF(TE) plot (a different computed speed each time); each
+    tap's phases [s] (see the module doc)."""
+    pg.evaluate(HOOK)
+    box = pg.locator(".gf-sfte .bk-Canvas").first.bounding_box() or pg.locator(".gf-sfte canvas").first.bounding_box()
+    out = []
+    for k in range(n):
+        fx = 0.12 + 0.5 * ((k * 0.37) % 1.0)
+        t0 = time.perf_counter()
+        pg.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
+        try:
+            pg.wait_for_function("() => window.__gf.paint !== null", timeout=20_000, polling="raf")
+        except Exception:  # the same speed again (no title change) or lost: not counted
+            continue
+        wall = time.perf_counter() - t0
+        t = pg.evaluate("() => window.__gf")
+        out.append({"wall": wall, "round_trip": (t["patch"] - t["click"]) / 1e3,
+                    "render": (t["paint"] - t["patch"]) / 1e3, "total": (t["paint"] - t["click"]) / 1e3,
+                    "events": t["events"]})
+        pg.wait_for_timeout(400)
+    return out
+
+
+def measure(b, root: Path, taps: int, busy: bool) -> dict[str, list[dict[str, float]]]:
+    """Serve ``root``, sweep 8 speeds, tap (and again while another page sweeps, with ``busy``)."""
+    proc, url, log = _serve(root)
+    rows: dict[str, list[dict[str, float]]] = {}
+    try:
+        pg = b.new_page(viewport={"width": 1600, "height": 1100})
+        pg.goto(url, wait_until="load", timeout=120_000)
+        pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
+        _sweep(pg, 8)
+        pg.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
+        pg.wait_for_timeout(1500)
+        rows["idle"] = tap_phases(pg, taps)
+        if busy:
+            other = b.new_page(viewport={"width": 1600, "height": 1100})
+            other.goto(url, wait_until="load", timeout=120_000)
+            other.wait_for_selector(".gf-overview canvas", timeout=120_000)
+            other.locator(".gf-system select").select_option("type_a_spur")
+            other.wait_for_timeout(20_000)
+            _sweep(other, 160, "speeds (", 300)
+            rows["while another session sweeps"] = tap_phases(pg, taps)
+            other.close()
+        pg.close()
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    return rows
+
+
+def _summary(r: list[dict[str, float]]) -> dict[str, float]:
+    return {k: statistics.median(x[k] for x in r) for k in ("wall", "round_trip", "render", "total")}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--taps", type=int, default=9)
+    ap.add_argument("--busy", action="store_true", help="a second session sweeps type A (160 speeds) meanwhile")
+    ap.add_argument("--before", type=Path, default=None, help="an older source tree to serve in the same run")
+    a = ap.parse_args()
+    from playwright.sync_api import sync_playwright
+
+    trees = ([("before", a.before.resolve())] if a.before else []) + [("now", ROOT)]
+    res: dict[str, dict[str, list[dict[str, float]]]] = {}
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS, headless=True)
+        for name, root in trees:
+            res[name] = measure(b, root, a.taps, a.busy)
+        b.close()
+    for name, rows in res.items():
+        for case, r in rows.items():
+            if not r:
+                print(f"{name}, {case}: no complete tap")
+                continue
+            m = _summary(r)
+            print(f"{name}, {case} ({len(r)} taps): click to painted median {m['total']:.3f} s (max "
+                  f"{max(x['total'] for x in r):.3f}) = round trip {m['round_trip']:.3f} s + browser render "
+                  f"{m['render']:.3f} s; Playwright wall {m['wall']:.3f} s; document events per tap "
+                  f"{statistics.median(x['events'] for x in r):.0f}")
+    if "before" in res:
+        for case in res["now"]:
+            if res["before"].get(case) and res["now"][case]:
+                print(f"ratio before/now, {case}: "
+                      f"{_summary(res['before'][case])['total'] / _summary(res['now'][case])['total']:.2f}x")
+    print(f"load average {os.getloadavg()[0]:.1f}")
+
+
+if __name__ == "__main__":
+    main()
