@@ -77,7 +77,7 @@ def blocked_recurrence(yT: np.ndarray, lam: np.ndarray, RvT: np.ndarray, LwT: np
     P, n = lam.shape
     # blocks per segment: the segment's U_b (P, nb, s q', n) complex stays within SEGMENT_BYTES
     per_block = 16 * P * steps * C.shape[2] * n
-    seg = max(1, int(SEGMENT_BYTES // per_block))
+    seg = max(1, int(SEGMENT_BYTES // per_block)) if per_block else max(1, N)  # no mesh channel: no kick
     lo = 0
     for s in (steps, N % steps):
         nb = (N - lo) // s if s else 0
