@@ -150,6 +150,31 @@ def _glyph_points(pg, column: str) -> int:
     }""", column)
 
 
+def _legend_column(pg, label: str, column: str) -> list[list[float]]:
+    """``column`` of the glyphs behind each legend entry named ``label`` in the browser's documents."""
+    return pg.evaluate("""([label, column]) => { const out = []; const name = (l) => typeof l === "string" ? l
+            : (l && (l.value !== undefined ? l.value : l.field));
+        for (const d of window.Bokeh.documents) for (const m of d.all_models) {
+            if (m.type !== "LegendItem" && m.constructor.name !== "LegendItem") continue;
+            if (name(m.label) !== label) continue;
+            for (const r of m.renderers) { const data = r.data_source.data;
+                const v = data instanceof Map ? data.get(column) : data[column];
+                if (v) out.push(Array.from(v)); } }
+        return out; }""", [label, column])
+
+
+def _run_sweep(pg, count: int, timeout_ms: int) -> None:
+    """Sweep tab: ``count`` speeds typed in, Run clicked, wait until the status says done."""
+    _tab(pg, "Sweep")
+    speeds = pg.locator(".gf-speeds input")
+    speeds.wait_for(timeout=30_000)
+    speeds.fill(str(count))
+    speeds.press("Enter")
+    pg.wait_for_timeout(300)
+    pg.locator(".gf-run button").click()
+    pg.locator(".gf-status", has_text="done").wait_for(timeout=timeout_ms)
+
+
 _DEEP_TEXT = """(e) => { const walk = (n) => (n.shadowRoot ? walk(n.shadowRoot) : '') +
     [...n.childNodes].map((c) => c.nodeType === 3 ? c.textContent : walk(c)).join('');
     return walk(e); }"""
@@ -189,14 +214,7 @@ def test_select_catalog_system(page, shots):
 
 
 def test_short_sweep_runs_and_click_shows_spectrum(page, shots):
-    _tab(page, "Sweep")
-    speeds = page.locator(".gf-speeds input")
-    speeds.wait_for(timeout=30_000)
-    speeds.fill("6")
-    speeds.press("Enter")
-    page.wait_for_timeout(300)
-    page.locator(".gf-run button").click()
-    page.locator(".gf-status", has_text="done").wait_for(timeout=60_000)
+    _run_sweep(page, 6, 60_000)
     page.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
     # the SF(TE) curve reached the browser: a data source with the 6 computed speeds
     deadline = time.monotonic() + 20

@@ -7,23 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from .test_dashboard_browser import _clean, _tab, open_logged_page, server  # noqa: F401
+from .test_dashboard_browser import _clean, _legend_column, _tab, open_logged_page, server  # noqa: F401
 from .test_dashboard_browser_issue16 import _set_input, _status, _wait_status, browser  # noqa: F401
 
 pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
-
-
-def _legend_x(pg, label: str, column: str = "sf_speed") -> list[list[float]]:
-    """``column`` of the glyphs behind each legend entry named ``label`` in the browser's documents."""
-    return pg.evaluate("""([label, column]) => { const out = []; const name = (l) => typeof l === "string" ? l
-            : (l && (l.value !== undefined ? l.value : l.field));
-        for (const d of window.Bokeh.documents) for (const m of d.all_models) {
-            if (m.type !== "LegendItem" && m.constructor.name !== "LegendItem") continue;
-            if (name(m.label) !== label) continue;
-            for (const r of m.renderers) { const data = r.data_source.data;
-                const v = data instanceof Map ? data.get(column) : data[column];
-                if (v) out.push(Array.from(v)); } }
-        return out; }""", [label, column])
 
 
 def test_contact_loss_marked_and_listed_in_the_browser(browser, server):  # noqa: F811
@@ -51,7 +38,7 @@ def test_contact_loss_marked_and_listed_in_the_browser(browser, server):  # noqa
         assert loss.size >= 1
         assert f"contact loss at {', '.join(f'{s:.0f}' for s in loss)} rad/s" in status, status
         pg.locator(".gf-sfte canvas").first.wait_for(timeout=60_000)
-        drawn = _legend_x(pg, "contact loss")
+        drawn = _legend_column(pg, "contact loss", "sf_speed")
         assert drawn, "no contact-loss markers in the browser"
         np.testing.assert_allclose(np.sort(np.concatenate(drawn)), np.sort(np.tile(loss, len(drawn))), rtol=1e-9)
         _clean(pg)

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from .test_dashboard_browser import _clean, _glyph_points, _tab, open_logged_page, server  # noqa: F401
+from .test_dashboard_browser import _clean, _glyph_points, _run_sweep, open_logged_page, server  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
 
 pytestmark = [pytest.mark.timeout(900), pytest.mark.browser, pytest.mark.slow]
@@ -52,14 +52,7 @@ def _wait(cond, seconds: float, what: str) -> None:
 
 
 def test_svg_drawing_switch(pg):
-    _tab(pg, "Sweep")
-    speeds = pg.locator(".gf-speeds input")
-    speeds.wait_for(timeout=30_000)
-    speeds.fill("6")
-    speeds.press("Enter")
-    pg.wait_for_timeout(300)
-    pg.locator(".gf-run button").click()
-    pg.locator(".gf-status", has_text="done").wait_for(timeout=300_000)
+    _run_sweep(pg, 6, 300_000)
     _wait(lambda: _glyph_points(pg, "sf_te") == 6, 60, "SF(TE) curve not in the browser")
     before = _curves(pg)
     assert len(before) >= 1 and all(len(c) == 6 for c in before), before

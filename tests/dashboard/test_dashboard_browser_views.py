@@ -16,7 +16,7 @@ import pytest
 import gearframe as gf
 from gearframe.io import to_toml
 
-from .test_dashboard_browser import _clean, _tab, _text, open_logged_page, server, shots  # noqa: F401
+from .test_dashboard_browser import _clean, _legend_column, _tab, _text, open_logged_page, server, shots  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
 
 pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
@@ -76,19 +76,6 @@ def _set(p, css: str, value: str) -> None:
     box.fill(value)
     box.press("Enter")
     p.wait_for_timeout(400)
-
-
-def _legend_points(p, label: str) -> list[list[float]]:
-    """x of the glyphs behind each legend entry named ``label`` in the browser's documents."""
-    return p.evaluate("""(label) => { const out = []; const name = (l) => typeof l === "string" ? l
-            : (l && (l.value !== undefined ? l.value : l.field));
-        for (const d of window.Bokeh.documents) for (const m of d.all_models) {
-            if (m.type !== "LegendItem" && m.constructor.name !== "LegendItem") continue;
-            if (name(m.label) !== label) continue;
-            for (const r of m.renderers) { const data = r.data_source.data;
-                const v = data instanceof Map ? data.get("branch_x") : data["branch_x"];
-                if (v) out.push(Array.from(v)); } }
-        return out; }""", label)
 
 
 def _reference_branch(raw: dict, out: dict) -> None:
@@ -153,7 +140,7 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     t_done = time.monotonic()
     pg.locator(".gf-branch canvas").first.wait_for(timeout=60_000)
     deadline = time.monotonic() + 60
-    while not _legend_points(pg, "fold"):
+    while not _legend_column(pg, "fold", "branch_x"):
         assert time.monotonic() < deadline, "no fold markers in the browser"
         pg.wait_for_timeout(250)
     print(f"\nNonlinear tab: upload to click {t_click - t_start:.1f} s, click to 'done' {t_done - t_click:.1f} s, "
@@ -166,10 +153,10 @@ def test_nonlinear_tab_draws_the_branch(pg, shots):  # noqa: F811
     br = ref["branch"]
     folds = np.sort(br.speed.values[br.bifurcation.values == "fold"])
     assert folds.size == 2 and 310 < folds[0] < 325 < folds[1] < 335  # test_continuation.py's band
-    drawn = np.sort(np.concatenate([np.asarray(v, float) for v in _legend_points(pg, "fold")]))
+    drawn = np.sort(np.concatenate([np.asarray(v, float) for v in _legend_column(pg, "fold", "branch_x")]))
     np.testing.assert_allclose(drawn, folds, rtol=1e-9)  # the same two folds, drawn where they were computed
     listed = status.split("folds at ")[1].split(" rad/s")[0]  # in the order along the branch
     assert sorted(float(v) for v in listed.split(", ")) == pytest.approx(folds, abs=0.051), status
     for d in ("up", "down"):  # the gf.run overlay at both ends of the range
-        np.testing.assert_allclose(np.concatenate(_legend_points(pg, f"gf.run hbm run-{d}")), [315.0, 335.0])
+        np.testing.assert_allclose(np.concatenate(_legend_column(pg, f"gf.run hbm run-{d}", "branch_x")), [315.0, 335.0])
     _clean(pg)
