@@ -216,6 +216,7 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
                        {"long_name": "Floquet stability of the periodic solution",
                         "note": "True where the solver cannot tell"}),
             "stability_known": (("speed",), np.array([s.stable is not None for s in sols])),
+            "solver_fallback": (("speed",), np.array([bool((s.info or {}).get("fallback")) for s in sols])),
             "contact_loss": (("speed", "mesh"), partial, {"long_name": "partial or total loss of contact"}),
             "total_contact_loss": (("speed", "mesh"), total, {"long_name": "all cells out of contact"}),
             "te_total": (("speed", "mesh", "angle"), dte - e_star[None],
@@ -252,8 +253,9 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     directions = {(s.info or {}).get("direction") for s in sols}
     if len(directions) == 1 and None not in directions:  # a solver that follows the speeds up or down
         ds.attrs["direction"] = str(directions.pop())
-    fell_back = [(float(v), str(s.info["fallback"])) for v, s in zip(speeds, sols) if (s.info or {}).get("fallback")]
-    if fell_back:  # the solver solved these speeds again another way (e.g. the ISM with Anderson mixing)
-        ds.attrs.update(solver_fallback="; ".join(sorted({f for _, f in fell_back})),
-                        solver_fallback_speeds=np.array([v for v, _ in fell_back]))
+    # the solver solved these speeds again another way (e.g. the ISM with Anderson mixing): summarised in attrs
+    from .run_flags import fallback_attrs, fallback_method
+
+    names = [(s.info or {}).get("fallback") for s in sols]
+    ds.attrs.update(fallback_attrs(speeds, ds.solver_fallback.values, fallback_method(solver_name, names)))
     return describe(ds.assign(total_te(ds)))

@@ -44,12 +44,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from ..results import store as stores
 from ..results.integrity import repair_plan, verify
 from ..results.lock import store_lock
 from ..results.store import store_status
+from .run_flags import FALLBACK_ATTRS, fallback_attrs, fallback_method, set_fallback_attrs
 from .sweep_axes import SweepAxis
 from .sweep_graph import lazy_dataset
 from .sweep_plan import make_plan
@@ -120,6 +122,7 @@ def sweep(model, speed=None, over: Mapping[str, Sequence[Any]] | None = None, so
                     ds = client.compute(ds).result()
             finally:
                 release(client, owned)
+            set_fallback_attrs(ds, fallback_method(plan.solver))  # the chunks' flags, summarised
         return ds
     path = Path(store)
     with store_lock(path, "gf.sweep"):
@@ -132,6 +135,7 @@ def sweep(model, speed=None, over: Mapping[str, Sequence[Any]] | None = None, so
         else:
             stores.init_sweep_store(path, lazy_dataset(plan), plan.param_dims, plan.n_chunks, plan.speed_chunk)
         run_store(plan, path, scheduler, progress)
+        _store_flag_attrs(path, plan)
         stores.consolidate(path)
     ds = stores.open_sweep_store(path)
     if compute:
@@ -154,3 +158,18 @@ def _repair(path: Path, plan: Any) -> None:
         stores.rewrite_coordinates(path, lazy_dataset(plan), coords)
     for idx, c in sorted(redo):
         stores.mark_sweep_chunk(path, plan.param_dims, idx, c, False)
+
+
+def _store_flag_attrs(path: Path, plan: Any) -> None:
+    """Write the fallback attrs of every chunk of the store (done in this call or an earlier one) into
+    its root attrs, derived from ``solver_fallback(*params, speed)`` (issue 16, session 5)."""
+    import zarr
+
+    g = zarr.open_group(str(path), mode="r+")
+    if "solver_fallback" not in g:  # a store written before the variable existed
+        return
+    new = fallback_attrs(plan.speeds, np.asarray(g["solver_fallback"][...]), fallback_method(plan.solver))
+    for k in FALLBACK_ATTRS:
+        if k in g.attrs:
+            del g.attrs[k]
+    g.attrs.update({k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in new.items()})

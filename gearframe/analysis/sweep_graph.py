@@ -53,7 +53,10 @@ def _coords(plan: Plan) -> dict[str, Any]:
 
 
 def _attrs(plan: Plan) -> dict[str, Any]:
-    attrs = dict(plan.template.attrs)
+    from .run_flags import FALLBACK_ATTRS
+
+    # the probe run's per-speed summaries say nothing of the sweep's speeds: set once computed (sweep.py)
+    attrs = {k: v for k, v in plan.template.attrs.items() if k not in FALLBACK_ATTRS}
     attrs.update({
         "model_hash": plan.base_hash,
         "sweep_over": json.dumps({a.path: list(map(str, a.inputs)) for a in plan.axes}),

@@ -83,7 +83,8 @@ def run_store(plan: Plan, path: Path, scheduler: Any, progress: bool) -> None:
             if not done[(*idx, c)]]
     if not todo:
         return
-    spec = {n: v.dims for n, v in plan.template.data_vars.items()}
+    held = set(store._open_zarr(path).data_vars)  # a store of an older gearframe lacks newer variables
+    spec = {n: v.dims for n, v in plan.template.data_vars.items() if n in held}
     write = dask.delayed(_compute_and_write, pure=False)
     tasks = [write(str(path), plan.param_dims, idx, c, plan.chunk_slice(c), spec, plan.key(changes), plan.raw,
                    plan.source, changes, plan.speeds[plan.chunk_slice(c)], plan.solver, plan.opts,

@@ -51,5 +51,9 @@ def join_chunks(parts: list[xr.Dataset]) -> xr.Dataset:
     """The chunks' datasets as one, along ``speed`` (speed-independent variables from the first)."""
     if len(parts) == 1:
         return parts[0].copy()
-    return xr.concat(parts, dim="speed", data_vars="minimal", coords="minimal", compat="override",
-                     combine_attrs="override")
+    from ..analysis.run_flags import set_fallback_attrs
+
+    ds = xr.concat(parts, dim="speed", data_vars="minimal", coords="minimal", compat="override",
+                   combine_attrs="override")
+    how = "; ".join(sorted({str(p.attrs["solver_fallback"]) for p in parts if "solver_fallback" in p.attrs}))
+    return set_fallback_attrs(ds, how or None)  # every chunk's fallback speeds, not the first's

@@ -364,6 +364,9 @@ class Solver(Plugin):
     uses_contact_model: ClassVar[bool] = False
     #: a hint added to the warning when the solver did not converge
     convergence_hint: ClassVar[str] = ""
+    #: how the solver solves a speed again where its options fail (its ``info["fallback"]``); sweeps name
+    #: it in ``attrs["solver_fallback"]`` (issue 16, session 5)
+    fallback_name: ClassVar[str] = ""
 
     def solve(self, problem: Any, **options: Any) -> Solution:
         opts = self.validate_parameters({**self.params_raw(), **options}, f"solver {self.name}")

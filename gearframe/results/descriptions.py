@@ -34,6 +34,8 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "iterations": ("iterations (ISM) or periods integrated (time steppers)", "solver"),
     "stable": ("Floquet stability of the periodic solution (True where unknown)", "Floquet multipliers of eq. 22"),
     "stability_known": ("whether the solver could tell the stability", _CONTRACT),
+    "solver_fallback": ("the solver solved this speed again another way (attrs solver_fallback: how)",
+                        _CONTRACT),
     "contact_loss": ("partial or total loss of contact seen over the period", "VA §5.1 (tooth separation)"),
     "total_contact_loss": ("every cell of the mesh out of contact at some instant", "VA §5.1"),
     "te_total": ("total TE: mesh deflection minus the kinematic TE e_s(M*)", "VA eq. 1-4"),

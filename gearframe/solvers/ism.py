@@ -59,8 +59,8 @@ from ..plugins.base import Param, Solution
 from .common import PeriodicSolver, check_problem, contact_info
 from .coupled_transfer import CoupledTransfer, modal_damping_matrices
 from .floquet import floquet_batch
+from .ism_fallback import FALLBACK, non_contracting, retry_with_anderson
 from .ism_fallback import anderson_step as _anderson
-from .ism_fallback import non_contracting, retry_with_anderson
 from .modal import ModalForm, modal_form
 from .problem import ParametricProblem
 from .spectral import (
@@ -184,6 +184,7 @@ class IterativeSpectralMethod(PeriodicSolver):
     name: ClassVar[str] = "ism"
     description: ClassVar[str] = "Iterative spectral method (fixed point on filtered spectra, §4.3)"
     convergence_hint: ClassVar[str] = "try acceleration='anderson'"
+    fallback_name: ClassVar[str] = FALLBACK
     parameters: ClassVar[dict[str, Param]] = {
         "tolerance": Param(None, 1e-6, "convergence threshold ε on R_α (eq. 29) and on the relative change of the spectra [-]", minimum=0.0),
         "relaxation": Param(None, 0.2, "relaxation factor σ of eq. (27–28); the paper uses 0.2 for spur gears [-]", minimum=0.0, maximum=0.95),

@@ -23,6 +23,8 @@ if TYPE_CHECKING:
     from ..plugins.base import Solution
     from .problem import ParametricProblem
 
+#: what ``info["fallback"]`` records for a speed solved again (the ISM's ``fallback_name``)
+FALLBACK = "acceleration='anderson'"
 #: iterations over which the best residual must improve for the relaxed iteration to go on
 WINDOW = 25
 #: ... by at least this factor (a relaxed iteration with contraction ρ < 0.996 per step does)
@@ -79,7 +81,7 @@ def retry_with_anderson(solver: Any, problems: list[ParametricProblem], sols: li
         s.stable = first.stable
         if first.stable is not None:
             s.info["instability"] = bool(not s.converged and not first.stable)
-        s.info.update(fallback="acceleration='anderson'", relaxed_iterations=first.iterations,
+        s.info.update(fallback=FALLBACK, relaxed_iterations=first.iterations,
                       relaxed_residuals=list(first.residuals))
         s.iterations += first.iterations
         out[i] = s
