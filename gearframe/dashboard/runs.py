@@ -19,7 +19,7 @@ from ..model.options import LINEARISATIONS
 from .pool import SweepJob
 from .runner import run_in_chunks
 
-__all__ = ["RunState", "flagged_speeds", "page_poster", "MAX_SPEEDS", "MAX_SPEED"]
+__all__ = ["RunState", "flagged_speeds", "status_flags", "page_poster", "MAX_SPEEDS", "MAX_SPEED"]
 
 MAX_SPEEDS = 500  #: most speeds of one sweep
 MAX_SPEED = 50_000.0  #: highest driver speed accepted [rad/s]
@@ -43,12 +43,24 @@ def flagged_speeds(ds: xr.Dataset) -> dict[str, np.ndarray]:
     sp = ds.speed.values
     loss = ds.contact_loss.values
     loss = loss.any(axis=tuple(range(1, loss.ndim))) if loss.ndim > 1 else loss
-    return {"contact loss": sp[loss.astype(bool)], "unstable": sp[~ds.stable.values.astype(bool)],
+    known = ds.stability_known.values.astype(bool) if "stability_known" in ds else True
+    return {"contact loss": sp[loss.astype(bool)], "unstable": sp[~ds.stable.values.astype(bool) & known],
             "not converged": sp[~ds.converged.values.astype(bool)]}
 
 
+def status_flags(ds: xr.Dataset) -> list[str]:
+    """The status's list of flagged speeds, one item per kind (issue 16): contact loss, unstable,
+    not converged (each marked on the speed curves) and the speeds the solver solved again another
+    way (``solver_fallback(speed)``: converged, so not marked)."""
+    out = [f"{name} at {_list(sp)}" for name, sp in flagged_speeds(ds).items() if sp.size]
+    if "solver_fallback" in ds and ds.solver_fallback.values.any():
+        how = ds.attrs.get("solver_fallback", "another method")
+        out.append(f"solved again with {how} at {_list(ds.speed.values[ds.solver_fallback.values.astype(bool)])}")
+    return out
+
+
 def _list(speeds: np.ndarray, most: int = 12) -> str:
-    txt = ", ".join(f"{s:.0f}" for s in speeds[:most])
+    txt = ", ".join(f"{s:.6g}" for s in speeds[:most])  # 1400, 464.286: every speed tells apart
     return txt + (f" … ({speeds.size} speeds)" if speeds.size > most else "") + " rad/s"
 
 
@@ -264,7 +276,7 @@ class RunState(param.Parameterized):
         ds.attrs["label"] = label
         mesh0 = ds.sf_te.isel(mesh=0).values
         sel = float(ds.speed.values[int(np.nanargmax(mesh0))]) if np.isfinite(mesh0).any() else None
-        flags = [f"{name} at {_list(sp)}" for name, sp in flagged_speeds(ds).items() if sp.size]
+        flags = status_flags(ds)
         with param.parameterized.batch_call_watchers(self):
             if self.keep_reference and self.result is not None:
                 self.reference = self.result
