@@ -1,0 +1,66 @@
+"""Issue #16 session 5, in headless Debian chromium against a real ``panel serve``: instability and
+non-convergence are listed in the status with their speeds and marked on the SF(TE) and
+dynamic-factor curves at exactly those speeds, which are the flagged speeds of the same ``gf.run``.
+
+The setting (tests/dashboard/test_dashboard_flags_s5.py): the single-stage spur file uploaded with
+``[solver] max_iterations = 12`` and ``fallback = "none"``; 1300…1600 rad/s, 7 speeds, 20 modes,
+modal damping 0.01 typed in the Sweep tab. gf.run: unstable at 1400, 1450 rad/s, not converged at
+1550, 1600 rad/s, no contact loss.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from .test_dashboard_browser import _clean, _legend_column, _tab, open_logged_page, server  # noqa: F401
+from .test_dashboard_browser_issue16 import _set_input, _status, _wait_status, browser  # noqa: F401
+from .test_dashboard_flags_s5 import COUNT, DAMPING, MODES, SPEED_RANGE, flag_model_toml, same_run
+
+pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
+
+
+def test_instability_and_non_convergence_marked_and_listed_in_the_browser(browser, server):  # noqa: F811
+    from gearframe.dashboard.runs import flagged_speeds
+
+    pg = open_logged_page(browser, server, {"width": 1600, "height": 1100}, 120_000)
+    try:
+        pg.locator(".gf-upload input[type=file]").set_input_files(
+            files=[{"name": "flags.toml", "mimeType": "application/toml", "buffer": flag_model_toml("none").encode()}])
+        deadline = time.monotonic() + 180  # validated, quasi-static analysis and modes (a loaded machine)
+        while pg.locator(".gf-system select").input_value() != "upload: flags.toml":
+            assert time.monotonic() < deadline, pg.locator(".gf-system select").input_value()
+            pg.wait_for_timeout(250)
+        _tab(pg, "Sweep")
+        _set_input(pg, ".gf-speed-start", f"{SPEED_RANGE[0]:g}")
+        _set_input(pg, ".gf-speed-stop", f"{SPEED_RANGE[1]:g}")
+        _set_input(pg, ".gf-speeds", str(COUNT))
+        _set_input(pg, ".gf-modes", str(MODES))
+        _set_input(pg, ".gf-damping", f"{DAMPING:g}")
+        pg.locator(".gf-run button").click()
+        _wait_status(pg, "done", 400_000)
+        status = _status(pg)
+
+        ref = same_run("none")  # the same sweep through gf.run, outside the dashboard
+        flags = flagged_speeds(ref)
+        unstable, late = flags["unstable"], flags["not converged"]
+        assert unstable.size >= 1 and late.size >= 1 and flags["contact loss"].size == 0
+        assert not set(unstable) & set(late)  # two kinds at different speeds: each marker tells its own
+        for name, speeds in (("unstable", unstable), ("not converged", late)):
+            assert f"{name} at {', '.join(f'{s:.6g}' for s in speeds)} rad/s" in status, status
+        assert "contact loss" not in status, status
+
+        pg.locator(".gf-sfte canvas").first.wait_for(timeout=60_000)
+        for name, speeds in (("unstable", unstable), ("not converged", late)):
+            drawn = _legend_column(pg, name, "sf_speed")  # SF(DTE), SF(te_total) and dynamic factor
+            assert len(drawn) >= 2, f"{name}: markers on {len(drawn)} plots"
+            for xs in drawn:
+                np.testing.assert_allclose(np.sort(xs), np.sort(speeds), rtol=1e-9, err_msg=name)
+            (ys,) = _legend_column(pg, name, "sf_te")  # the SF(DTE) plot: marker at the curves' top
+            np.testing.assert_allclose(ys, ref.sf_te.sel(speed=speeds).max("mesh").values * 1e6, rtol=1e-9)
+        assert _legend_column(pg, "contact loss", "sf_speed") == []
+        _clean(pg)
+    finally:
+        pg.close()
