@@ -71,7 +71,7 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
             ymax = np.nanmax(yall[idx].reshape(idx.size, -1), axis=1)
             marker, color = MARKERS[name]
             els.append(hv.Scatter((speeds * f, ymax), xd, yd, label=name).opts(
-                marker=marker, color=color, size=11, fill_alpha=0.2))
+                marker=marker, color=color, size=11, fill_alpha=0.2, line_width=2))  # an x visible on a curve
     if selected is not None:
         els.append(hv.VLine(float(selected) * f).opts(color="red", line_dash="dotted", line_width=2))
     return hv.Overlay(els).opts(title=title, min_height=300, xlabel=f"driver speed [{speed_unit}]",

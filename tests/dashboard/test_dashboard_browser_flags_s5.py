@@ -15,14 +15,14 @@ import time
 import numpy as np
 import pytest
 
-from .test_dashboard_browser import _clean, _legend_column, _tab, open_logged_page, server  # noqa: F401
+from .test_dashboard_browser import _clean, _legend_column, _tab, open_logged_page, server, shots  # noqa: F401
 from .test_dashboard_browser_issue16 import _set_input, _status, _wait_status, browser  # noqa: F401
 from .test_dashboard_flags_s5 import COUNT, DAMPING, MODES, SPEED_RANGE, flag_model_toml, same_run
 
 pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
 
 
-def test_instability_and_non_convergence_marked_and_listed_in_the_browser(browser, server):  # noqa: F811
+def test_instability_and_non_convergence_marked_and_listed_in_the_browser(browser, server, shots):  # noqa: F811
     from gearframe.dashboard.runs import flagged_speeds
 
     pg = open_logged_page(browser, server, {"width": 1600, "height": 1100}, 120_000)
@@ -61,6 +61,7 @@ def test_instability_and_non_convergence_marked_and_listed_in_the_browser(browse
             (ys,) = _legend_column(pg, name, "sf_te")  # the SF(DTE) plot: marker at the curves' top
             np.testing.assert_allclose(ys, ref.sf_te.sel(speed=speeds).max("mesh").values * 1e6, rtol=1e-9)
         assert _legend_column(pg, "contact loss", "sf_speed") == []
+        pg.screenshot(path=str(shots / "dashboard-flags.png"), full_page=True)
         _clean(pg)
     finally:
         pg.close()
