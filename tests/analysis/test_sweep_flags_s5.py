@@ -165,3 +165,15 @@ def test_chunked_hbm_sweep_keeps_the_direction(model):
     assert ds.attrs["direction"] == ref.attrs["direction"] == "down"
     np.testing.assert_array_equal(ds.converged.values, ref.converged.values)
     np.testing.assert_array_equal(ds.solver_fallback.values, ref.solver_fallback.values)
+
+
+@pytest.mark.slow
+def test_newmark_transient_grows_at_the_unstable_speed_only(model, reference):
+    """A second method for the Floquet flag: the linear Newmark transient (150 periods from the
+    linearised orbit) stays on the ISM orbit at 1300 rad/s (1 %) and grows by orders of magnitude
+    at 1450 rad/s, where the ISM's periodic solution is flagged unstable."""
+    nm = _quiet(gf.run, model, [1300.0, 1450.0], solver="newmark", contact=False, stability=False, modes=20,
+                damping=0.01, max_periods=150)
+    ism = reference.sf_te.sel(speed=[1300.0, 1450.0]).values[:, 0]
+    np.testing.assert_allclose(nm.sf_te.values[0, 0], ism[0], rtol=1e-2)
+    assert nm.sf_te.values[1, 0] > 100 * ism[1]
