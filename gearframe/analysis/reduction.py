@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..model.options import KINEMATIC_INERTIAS, LINEARISATIONS
+from ..model.options import KINEMATIC_INERTIAS, LINEARISATIONS, check_partners
 from ..plugins.base import MemberMotion
 from ..solvers.problem import ContactModel, ParametricProblem
 from ..system import external
@@ -35,6 +35,7 @@ from ..system.mean import MeanSystem, mean_system
 from ..system.modal import modes as system_modes
 from ..system.modal import select_modes
 from ..system.sparse import is_sparse
+from .ritz import reduced_basis
 
 
 @dataclass
@@ -132,7 +133,7 @@ def default_linearisation(system: System) -> str:
 def reduced_system(model, *, modes: int | None = None, reduced: bool = True, damping=None,
                    selection: str = "strain_energy", contact: bool = False,
                    linearisation: str = "auto", kinematic_inertia: str = "train",
-                   residual_vectors: bool | None = None) -> ReducedSystem:
+                   residual_vectors: bool | None = None, gyroscopic_partners: str | None = None) -> ReducedSystem:
     """Assemble, analyse and reduce once; cached per options on the system.
 
     ``modes``: pseudo-modes kept (default: the model's ``[solver] modes``);
@@ -152,7 +153,8 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
     ``kinematic_inertia``: which inertias the deviated kinematics of eq. 1 accelerates
     (:func:`kinematic_rotation`): ``"train"`` (default, eq. 1), ``"stage"`` or ``"off"``.
     ``residual_vectors`` (default: ``[solver] residual_vectors``): add the static residual vectors
-    and gyroscopic partners as Ritz pseudo-modes (:mod:`gearframe.analysis.ritz`).
+    and gyroscopic partners as Ritz pseudo-modes (:mod:`gearframe.analysis.ritz`). ``gyroscopic_partners``
+    (default: ``[solver] gyroscopic_partners``): "auto", "all" or "none" (:mod:`gearframe.analysis.partners`).
     """
     if linearisation not in LINEARISATIONS:
         raise InputError(f"linearisation must be one of {', '.join(map(repr, LINEARISATIONS))}, "
@@ -165,14 +167,16 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
         linearisation = default_linearisation(system)
     if residual_vectors is None:
         residual_vectors = bool(system.model.spec.solver.residual_vectors)
+    partners = check_partners(system.model.spec.solver.gyroscopic_partners if gyroscopic_partners is None
+                              else gyroscopic_partners)
     key = ("reduced", modes, reduced, None if damping is None else tuple(np.atleast_1d(damping)), selection,
-           contact, kinematic_inertia, bool(residual_vectors), linearisation)  # linearisation last (tests read it)
+           contact, kinematic_inertia, bool(residual_vectors), partners, linearisation)  # linearisation last
     return system.memo(key, lambda: _reduce(system, modes, reduced, damping, selection, contact, linearisation,
-                                            kinematic_inertia, bool(residual_vectors)))
+                                            kinematic_inertia, bool(residual_vectors), partners))
 
 
 def _reduce(system: System, modes, reduced, damping, selection, contact, linearisation,
-            kinematic_inertia: str = "train", residual_vectors: bool = False) -> ReducedSystem:
+            kinematic_inertia: str = "train", residual_vectors: bool = False, partners: str = "auto") -> ReducedSystem:
     spec = system.model.spec
     if not system.meshes and not spec.excitations:
         raise InputError("the model has no mesh and no [[excitations]]: nothing to excite",
@@ -188,12 +192,8 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
         idx = select_modes(system, min(m_req, n_el), by=selection)
     else:
         idx = np.flatnonzero(~md.rigid_body)
-    G = system_gyroscopic_matrix(system)
-    Phi, w = md.shapes[:, idx], 2 * np.pi * md.frequency[idx]
-    if reduced and residual_vectors and idx.size < n_el:  # static residual vectors, gyroscopic partners
-        from .ritz import basis
-
-        Phi, w, idx = basis(system, ms, md, idx, linearisation, kinematic_inertia, G)
+    G = system_gyroscopic_matrix(system)  # + gyroscopic partners, static residual vectors (analysis.ritz)
+    Phi, w, idx = reduced_basis(system, ms, md, idx, G, residual_vectors, partners, linearisation, kinematic_inertia)
     m = Phi.shape[1]
     zeta = _damping(spec, idx.size, damping, m - idx.size)
     mass = np.eye(m)
@@ -244,7 +244,7 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
     return ReducedSystem(system, Phi, idx, prob, ecc, ms.mesh_vectors @ ms.static, period_revs, VPhi, ms,
                          linearisation, kinematic_inertia, Gphi if np.any(Gphi) else None,
                          (modes, reduced, damping, selection, contact, linearisation, kinematic_inertia,
-                          residual_vectors))
+                          residual_vectors, partners))
 
 
 def _cell_linearisation(system: System, ms, Phi: np.ndarray, VPhi: np.ndarray, mesh_freq: np.ndarray):

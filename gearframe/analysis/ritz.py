@@ -13,7 +13,9 @@ import numpy as np
 from ..system import external
 from ..system.assemble import System
 from ..system.mean import MeanSystem, mean_stiffness
+from ..system.modal import degenerate_group
 from ..system.ritz_basis import augment
+from .partners import automatic_partners, coupling_score, tolerance
 
 #: singular values of a load history below this share of its largest do not give a pattern
 HISTORY_RTOL = 1e-10
@@ -70,25 +72,19 @@ def load_patterns(system: System, ms: MeanSystem, linearisation: str, kinematic_
 
 
 def gyroscopic_partners(md, idx: np.ndarray, G: np.ndarray, rtol: float = PARTNER_RTOL) -> np.ndarray:
-    """Modes to add to ``idx``: for each kept mode α the elastic mode β ∉ idx with the largest
-    gyroscopic coupling |φ_βᵀ [G] φ_α| (eq. G2), when it exceeds ``rtol`` of the largest coupling
-    of any pair, with its degenerate group (frequencies equal to 1e-6). Sorted indices."""
-    elastic = np.flatnonzero(~md.rigid_body)
-    rest = np.setdiff1d(elastic, idx)
+    """Modes to add to ``idx`` (``residual_vectors = true``): for each kept mode α the elastic mode
+    β ∉ idx with the largest coupling score (:func:`coupling_score`, at unit speed), when it exceeds
+    ``rtol`` of the largest score of any pair, with its degenerate group. Sorted indices."""
+    rest = np.setdiff1d(np.flatnonzero(~md.rigid_body), idx)
     if rest.size == 0 or idx.size == 0:
         return np.zeros(0, dtype=int)
-    w = 2 * np.pi * md.frequency
-    g = np.abs(md.shapes[:, rest].T @ (G @ md.shapes[:, idx]))  # (rest, kept) |φ_βᵀ G φ_α|
-    # first-order perturbation of mode α by Ω G: amplitude Ω g_βα ω_α / |ω_β² − ω_α²| of mode β
-    score = g * w[idx] / np.maximum(np.abs(w[rest, None]**2 - w[idx]**2), 1e-6 * w[idx]**2)
+    score = coupling_score(md, idx, rest, G, 1.0)
     top = float(score.max())
     if not top > 0:
         return np.zeros(0, dtype=int)
     best = np.argmax(score, axis=0)
-    picked = set(rest[best[score[best, np.arange(idx.size)] > rtol * top]].tolist())
-    f = md.frequency
-    group = [j for j in rest if any(abs(f[j] - f[p]) <= 1e-6 * f[p] for p in picked)]
-    return np.array(sorted(picked | set(group)), dtype=int)
+    picked = rest[best[score[best, np.arange(idx.size)] > rtol * top]]
+    return np.intersect1d(degenerate_group(md.frequency, picked), rest)
 
 
 def basis(system: System, ms: MeanSystem, md, idx: np.ndarray, linearisation: str, kinematic_inertia: str,
@@ -106,3 +102,18 @@ def basis(system: System, ms: MeanSystem, md, idx: np.ndarray, linearisation: st
     loads = load_patterns(system, ms, linearisation, kinematic_inertia)
     Psi, w_all, _ = augment(K, system.mass, U, Phi, w, loads, gyroscopic)
     return Psi, w_all, idx
+
+
+def reduced_basis(system: System, ms: MeanSystem, md, idx: np.ndarray, G: np.ndarray, residual_vectors: bool,
+                  partners: str, linearisation: str, kinematic_inertia: str
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Φ (n, m), circular frequencies (m,) [rad/s], mode indices) of the reduced system: the selected
+    modes ``idx``, their automatic gyroscopic partners (``partners``, :mod:`.partners`, when [G] ≠ 0)
+    and, with ``residual_vectors``, the Ritz pseudo-modes of :func:`basis`."""
+    n_el = int((~md.rigid_body).sum())
+    tol = tolerance(partners)
+    if tol is not None and idx.size < n_el and np.any(G):
+        idx = np.union1d(idx, automatic_partners(system, md, idx, G, tol))
+    if residual_vectors and idx.size < n_el:
+        return basis(system, ms, md, idx, linearisation, kinematic_inertia, G)
+    return md.shapes[:, idx], 2 * np.pi * md.frequency[idx], idx

@@ -18,13 +18,15 @@ import numpy as np
 from ..errors import InputError, suggest
 
 __all__ = ["check_run", "check_continuation", "check_sweep", "check_modal", "check_quasi_static", "check_sweep_axes",
-           "SELECTIONS", "LINEARISATIONS", "KINEMATIC_INERTIAS"]
+           "SELECTIONS", "LINEARISATIONS", "KINEMATIC_INERTIAS", "PARTNERS", "check_partners"]
 
 SELECTIONS = ("strain_energy", "lowest")
 LINEARISATIONS = ("auto", "averaged", "cells")  # "auto": cells where the averaged V_ms is off
 #: who the deviated kinematics of eq. 1 accelerates: everything driven through the mesh (eq. 1),
 #: the driven member's own shaft only, or nobody (see analysis.reduction.kinematic_rotation)
 KINEMATIC_INERTIAS = ("train", "stage", "off")
+#: gyroscopic partner modes added to the reduced basis (gearframe.analysis.partners, issue #18 session 5)
+PARTNERS = ("auto", "all", "none")
 #: largest modal basis and sample count accepted from a keyword (as in the model file schema)
 MAX_MODES = 5000
 MAX_SAMPLES = 2**20
@@ -110,7 +112,8 @@ def _solver(model, solver: Any, solver_opts: Mapping[str, Any], own_options: boo
                          f"frequency itself is cut off), got {nf!r}", f"solver {name}.n_f")
 
 
-BUILD_OPTIONS = ("modes", "reduced", "damping", "selection", "linearisation", "kinematic_inertia", "residual_vectors")
+BUILD_OPTIONS = ("modes", "reduced", "damping", "selection", "linearisation", "kinematic_inertia", "residual_vectors",
+                 "gyroscopic_partners")
 
 
 def check_run(model, speed: Any = None, solver: Any = None, progress: Any = False, **opts: Any) -> None:
@@ -152,6 +155,8 @@ def _build(opts: Mapping[str, Any]) -> None:
         _bool(opts["reduced"], "reduced")
     if opts.get("residual_vectors") is not None:
         _bool(opts["residual_vectors"], "residual_vectors")
+    if opts.get("gyroscopic_partners") is not None:
+        check_partners(opts["gyroscopic_partners"])
     if opts.get("damping") is not None:
         _damping(opts["damping"])
     if opts.get("selection") is not None:
@@ -160,6 +165,11 @@ def _build(opts: Mapping[str, Any]) -> None:
         _choice(opts["linearisation"], "linearisation", LINEARISATIONS)
     if opts.get("kinematic_inertia") is not None:
         _choice(opts["kinematic_inertia"], "kinematic_inertia", KINEMATIC_INERTIAS)
+
+
+def check_partners(value: Any) -> str:
+    """``gyroscopic_partners``: one of :data:`PARTNERS` (InputError naming the keyword otherwise)."""
+    return _choice(value, "gyroscopic_partners", PARTNERS)
 
 
 def check_modal(model, n_modes: Any = None) -> None:

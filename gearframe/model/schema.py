@@ -207,6 +207,8 @@ class SolverSpec(Strict):
     modes: int = Field(default=25, ge=1, le=5000)
     #: static residual vectors and gyroscopic partners in the reduced basis (issue #13/#17/#18 session 4)
     residual_vectors: bool = False
+    #: gyroscopic partner modes added to the strain-energy selection (issue #18 session 5)
+    gyroscopic_partners: Literal["auto", "all", "none"] = "auto"
     samples_per_mesh_period: int = Field(default=64, ge=4, le=4096)
 
     def options(self) -> dict[str, Any]:

@@ -172,10 +172,22 @@ def _whole_groups(frequency: np.ndarray, order: np.ndarray, n_modes: int, rtol: 
             break
         if taken[i]:
             continue
-        group = np.flatnonzero(np.abs(frequency - frequency[i]) <= rtol * abs(frequency[i]))
+        group = degenerate_group(frequency, [i], rtol)
         group = group[~taken[group]]
         if count + group.size > n_modes:
             continue
         taken[group] = True
         count += group.size
     return np.flatnonzero(taken)
+
+
+def degenerate_group(frequency: np.ndarray, indices, rtol: float = 1e-6) -> np.ndarray:
+    """Sorted indices of every mode whose frequency equals one of ``frequency[indices]`` to ``rtol``
+    (relative): the whole degenerate groups of those modes (e.g. both planes of an isotropic rotor's
+    bending pair, the translational pairs of a planetary set), ``indices`` included."""
+    f = np.asarray(frequency, dtype=float)
+    sel = np.asarray(indices, dtype=int).ravel()
+    if sel.size == 0:
+        return np.zeros(0, dtype=int)
+    near = np.abs(f[:, None] - f[None, sel]) <= rtol * np.abs(f[None, sel])
+    return np.union1d(np.flatnonzero(near.any(axis=1)), sel)

@@ -115,7 +115,7 @@ def _with_gyroscopic(name: str, gyroscopic: bool, disk: bool = False) -> gf.Mode
 def test_projected_gyroscopic_matrix_is_kept(spur):
     G = system_gyroscopic_matrix(reduced_system(spur).system)
     full = reduced_system(spur, reduced=False)
-    plain = reduced_system(spur, modes=40)
+    plain = reduced_system(spur, modes=40, gyroscopic_partners="none")
     rv = reduced_system(spur, modes=40, residual_vectors=True)
     g_full = np.linalg.norm(full.basis.T @ G @ full.basis)
     assert plain.gyroscopic is None or np.linalg.norm(plain.gyroscopic) < 1e-9 * g_full  # lost (issue #18)
@@ -140,7 +140,7 @@ def test_heavy_disk_whirl_split_is_kept():
     target = full[(full > 100) & (full < 410)]
     assert target.size == 2 and target[1] / target[0] > 3.5
     rv = _whirl_frequencies(reduced_system(m, modes=40, residual_vectors=True), 1200.0)
-    plain = _whirl_frequencies(reduced_system(m, modes=40), 1200.0)
+    plain = _whirl_frequencies(reduced_system(m, modes=40, gyroscopic_partners="none"), 1200.0)
     for f in target:
         assert np.abs(rv / f - 1).min() < 1e-3  # measured < 1e-4
     assert np.abs(plain / target[0] - 1).min() > 0.05  # the backward whirl is missing
@@ -154,7 +154,7 @@ def test_gyroscopic_effect_on_sf_te_matches_the_all_modes_reduction(disk, tol):
     is 5 % (no disk) and 19 % (heavy disk) of the largest effect over 8 speeds (measured)."""
     speeds = np.linspace(200.0, 1600.0, 8)
     eff = {}
-    for label, opts in (("full", {"reduced": False}), ("plain", {"modes": 40}),
+    for label, opts in (("full", {"reduced": False}), ("plain", {"modes": 40, "gyroscopic_partners": "none"}),
                         ("rv", {"modes": 40, "residual_vectors": True})):
         on, off = (gf.run(_with_gyroscopic("single_stage_spur", g, disk), speeds, "ism", stability=False,
                           **opts).sf_te.values for g in (True, False))
