@@ -77,12 +77,11 @@ def partner_speed(system) -> float:
     return float(system.model.spec.operation.speed.stop)
 
 
-def automatic_partners(system, md, idx: np.ndarray, G: np.ndarray, tol: float = PARTNER_TOL) -> np.ndarray:
-    """Sorted elastic modes ∉ ``idx`` whose ε (eq. P3, at :func:`partner_speed`, with the smallest modal
-    damping factor of the model) reaches ``tol`` for a kept mode or an added partner, with their
-    degenerate groups (closure: iterated until no new one)."""
-    zeta = float(np.min(system.model.spec.damping.modal))
-    weight, speed = response_weight(system, md, zeta), partner_speed(system)
+def automatic_partners(md, idx: np.ndarray, G: np.ndarray, speed: float, zeta: float, weight: np.ndarray,
+                       tol: float = PARTNER_TOL) -> np.ndarray:
+    """Sorted elastic modes ∉ ``idx`` whose ε (eq. P3) at driver speed ``speed`` reaches ``tol`` for a
+    kept mode or an added partner, with their degenerate groups (closure: iterated until no new one).
+    ``weight`` (modes,): w_α of every mode of ``md``."""
     elastic = np.flatnonzero(~md.rigid_body)
     kept, new = np.asarray(idx, dtype=int), np.asarray(idx, dtype=int)
     while new.size:
@@ -94,6 +93,13 @@ def automatic_partners(system, md, idx: np.ndarray, G: np.ndarray, tol: float = 
         new = np.intersect1d(degenerate_group(md.frequency, rest[(eps >= tol).any(axis=1)]), rest)
         kept = np.union1d(kept, new)
     return np.setdiff1d(kept, idx)
+
+
+def system_partners(system, md, idx: np.ndarray, G: np.ndarray, tol: float = PARTNER_TOL) -> np.ndarray:
+    """:func:`automatic_partners` of a system's kept modes: at :func:`partner_speed`, with the smallest
+    modal damping factor of ``[damping] modal`` and the weights of :func:`response_weight`."""
+    zeta = float(np.min(system.model.spec.damping.modal))
+    return automatic_partners(md, idx, G, partner_speed(system), zeta, response_weight(system, md, zeta), tol)
 
 
 def tolerance(partners: str) -> float | None:

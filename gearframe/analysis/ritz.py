@@ -15,7 +15,7 @@ from ..system.assemble import System
 from ..system.mean import MeanSystem, mean_stiffness
 from ..system.modal import degenerate_group
 from ..system.ritz_basis import augment
-from .partners import automatic_partners, coupling_score, tolerance
+from .partners import coupling_score, system_partners, tolerance
 
 #: singular values of a load history below this share of its largest do not give a pattern
 HISTORY_RTOL = 1e-10
@@ -113,7 +113,7 @@ def reduced_basis(system: System, ms: MeanSystem, md, idx: np.ndarray, G: np.nda
     n_el = int((~md.rigid_body).sum())
     tol = tolerance(partners)
     if tol is not None and idx.size < n_el and np.any(G):
-        idx = np.union1d(idx, automatic_partners(system, md, idx, G, tol))
+        idx = np.union1d(idx, system_partners(system, md, idx, G, tol))
     if residual_vectors and idx.size < n_el:
         return basis(system, ms, md, idx, linearisation, kinematic_inertia, G)
     return md.shapes[:, idx], 2 * np.pi * md.frequency[idx], idx
