@@ -1,6 +1,7 @@
 """Automatic gyroscopic partners in the DEFAULT reduced basis (issue #18, session 5).
 
-References, independent of the partner code: the all-modes reduction (``reduced=False``, every
+References, independent of the partner code: the closed-form whirl of a rigid overhung disk on
+anisotropic supports (a 4-dof model written out here), the all-modes reduction (``reduced=False``, every
 elastic mode, so nothing to select), the exact solve of a two-mode gyroscopic system for the
 criterion ε of eq. P3 (gearframe/analysis/partners.py), and ``gyroscopic_partners = "none"``
 (the strain-energy basis alone) to show each check can fail.
@@ -9,6 +10,7 @@ criterion ε of eq. P3 (gearframe/analysis/partners.py), and ``gyroscopic_partne
 from __future__ import annotations
 
 import copy
+import math
 from types import SimpleNamespace
 
 import numpy as np
@@ -17,9 +19,12 @@ import pytest
 import gearframe as gf
 from gearframe.analysis.partners import ALL_TOL, PARTNER_TOL, automatic_partners, response_share
 from gearframe.analysis.reduction import reduced_system
+from gearframe.elements.shaft import hutchinson_shear_coefficient
 from gearframe.model.load import catalog_path
 from gearframe.system.gyroscopic import system_gyroscopic_matrix
 from gearframe.system.modal import degenerate_group
+
+from .test_gyroscopic import ID, IP, KT, MD, NU, D, E, L
 
 SPEED = 1200.0  # rad/s
 
@@ -167,3 +172,65 @@ def test_heavy_disk_all_takes_every_coupled_mode():
     w = _whirl_frequencies(r, SPEED)
     for f in target:
         assert np.abs(w / f - 1).min() < 1e-6
+
+
+KX, KY = 2e7, 5e7  # anisotropic clamp [N/m]: the two bending planes split (75.0 / 76.0 Hz at rest)
+
+
+def anisotropic_overhung(modes: int = 1) -> gf.Model:
+    """The overhung disk of test_gyroscopic.py on a clamp with kxx ≠ kyy, no mesh, an unbalance (so
+    that gf.run has a load); ``[solver] modes = 1``: the basis selects one plane's first mode only."""
+    return gf.load({
+        "schema": "gearframe/1", "name": "overhung-anisotropic",
+        "materials": {"light": {"density": "1e-3 kg/m^3", "young_modulus": f"{E} Pa", "poisson_ratio": NU}},
+        "shafts": [{"name": "a", "material": "light", "lengths": [f"{L} m"], "outer_diameters": f"{D} m"}],
+        "bearings": [{"shaft": "a", "node": 0, "kxx": f"{KX} N/m", "kyy": f"{KY} N/m", "kzz": "1e10 N/m",
+                      "ktilt": f"{KT} N*m/rad", "ktorsion": "1e6 N*m/rad"}],
+        "disks": [{"shaft": "a", "node": 1, "mass": f"{MD} kg", "diametral_inertia": f"{ID} kg*m^2",
+                   "polar_inertia": f"{IP} kg*m^2"}],
+        "excitations": [{"model": "unbalance", "shaft": "a", "node": 1, "amount": "1e-4 kg*m", "phase": "0 deg"}],
+        "operation": {"driver": "a", "torque": "0 N*m", "speed": {"start": "10 rad/s", "stop": "2000 rad/s"}},
+        "solver": {"modes": modes},
+    })
+
+
+def _tip(kb: float) -> np.ndarray:
+    """2×2 (deflection, slope) stiffness of the disk in one plane: inverse of the Timoshenko cantilever
+    tip flexibility plus the clamp's (translation 1/kb, tilt 1/KT), as test_gyroscopic._tip_stiffness."""
+    inertia, area = math.pi * D**4 / 64, math.pi * D**2 / 4
+    kappa = hutchinson_shear_coefficient(NU, 0.0)
+    F = np.array([[L**3 / (3 * E * inertia) + L / (kappa * E / (2 * (1 + NU)) * area), L**2 / (2 * E * inertia)],
+                  [L**2 / (2 * E * inertia), L / (E * inertia)]])
+    F += np.array([[1 / kb + L**2 / KT, L / KT], [L / KT, 1 / KT]])
+    return np.linalg.inv(F)
+
+
+def _closed_form_whirl(speed: float) -> np.ndarray:
+    """Frequencies [Hz] of the rigid disk on the two planes' tip stiffnesses, q = (x, ψx, y, ψy):
+    diag(m, I_d, m, I_d) q̈ + Ω I_p (ψx ↔ ψy skew) q̇ + diag(K_x, K_y) q = 0 (Friswell et al. 2010 §3.5
+    with anisotropic supports; the sign of the skew term does not change the frequencies)."""
+    K = np.zeros((4, 4))
+    K[:2, :2], K[2:, 2:] = _tip(KX), _tip(KY)
+    M = np.diag([MD, ID, MD, ID])
+    G = np.zeros((4, 4))
+    G[1, 3], G[3, 1] = IP, -IP
+    A = np.block([[np.zeros((4, 4)), np.eye(4)], [-np.linalg.solve(M, K), -speed * np.linalg.solve(M, G)]])
+    lam = np.linalg.eigvals(A)
+    return np.sort(lam.imag[lam.imag > 0]) / (2 * np.pi)
+
+
+def test_anisotropic_overhung_disk_whirl_against_closed_form():
+    """One kept mode (modes = 1): the automatic partners bring the other plane and the disk's tilt modes
+    (closure, 4 modes), and the first whirl pair at 1500 rad/s (63.21 / 86.80 Hz, from 75.0 / 76.0 at
+    rest) matches the closed form to 7.3e-5 / 1.6e-5 (measured, asserted 5e-4). Without partners the
+    one mode stays at 74.8 Hz: 18 % off."""
+    target = _closed_form_whirl(1500.0)[:2]
+    assert target[1] / target[0] > 1.3  # the split is large
+    m = anisotropic_overhung()
+    auto = reduced_system(m)
+    assert auto.basis.shape[1] <= 6  # measured 4
+    got = _whirl_frequencies(auto, 1500.0)
+    for f in target:
+        assert np.abs(got / f - 1).min() < 5e-4
+    none = _whirl_frequencies(reduced_system(m, gyroscopic_partners="none"), 1500.0)
+    assert np.abs(none / target[0] - 1).min() > 0.1
