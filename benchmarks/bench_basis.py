@@ -13,12 +13,23 @@ each without and with ``residual_vectors`` (static residual vectors + gyroscopic
 * type A spur, 160 speeds 10–1600 rad/s, default options (stability on): wall and CPU time,
   and max |SF(TE)/SF(60 modes, no residual vectors) − 1| (the previous default).
 
+#18 session 5 (``--partners``, alone with ``--only-partners``): automatic gyroscopic partners
+(``gyroscopic_partners = "auto"``, the default) against ``"none"``:
+
+* single_stage_spur and type_a_spur with the catalog defaults, 160 speeds 10–1600 rad/s (stability
+  on): basis size, wall and CPU of a cold ``gf.run`` (model loaded anew: reduction included), the
+  best of two alternated runs each, and max |SF(TE)_auto / SF(TE)_none − 1|;
+* single_stage_spur + a heavy overhung disk (I_p = 3 kg m², tests/rotordynamics/
+  test_gyroscopic_partners.py): basis size, the whirl pair at 1200 rad/s and the synchronous DTE
+  harmonic of an unbalance on the disk at 5 speeds, each against the all-modes reduction.
+
 All in one process, so the ratios carry over (the load average is printed).
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import warnings
 
@@ -71,14 +82,88 @@ def timing(configs) -> dict:
     return out
 
 
+def _heavy_disk(unbalance: bool) -> gf.Model:
+    raw = copy.deepcopy(gf.load("single_stage_spur").raw)
+    raw.setdefault("disks", []).append({"shaft": "input", "node": 0, "mass": "30 kg",
+                                        "diametral_inertia": "1.5 kg*m^2", "polar_inertia": "3 kg*m^2"})
+    if unbalance:
+        raw["excitations"] = [{"model": "unbalance", "shaft": "input", "node": 0, "amount": "1e-3 kg*m",
+                               "phase": "0 deg"}]
+    return gf.load(raw)
+
+
+def _whirl(r, speed: float) -> np.ndarray:
+    k = r.problem.stiffness
+    n = k.shape[0]
+    G = np.zeros((n, n)) if r.gyroscopic is None else r.gyroscopic
+    lam = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-k, -speed * G]]))
+    return np.sort(lam.imag[lam.imag > 0]) / (2 * np.pi)
+
+
+def partners(repeats: int = 2) -> dict:
+    """#18 session 5: automatic gyroscopic partners vs none (see the module docstring)."""
+    out: dict = {}
+    for name in ("single_stage_spur", "type_a_spur"):
+        row: dict = {}
+        best: dict = {}
+        for _ in range(repeats):
+            for p in ("none", "auto"):
+                w, c, ds = timed(lambda: gf.run(gf.load(name), SPEEDS160, gyroscopic_partners=p))  # noqa: B023
+                if p not in best or c < best[p][1]:
+                    best[p] = (w, c, ds.sf_te.values)
+        for p in ("none", "auto"):
+            row[p] = {"basis": int(reduced_system(gf.load(name), gyroscopic_partners=p).basis.shape[1]),
+                      "wall_s": best[p][0], "cpu_s": best[p][1]}
+        row["cpu_ratio"] = best["auto"][1] / best["none"][1]
+        row["sf_auto_vs_none"] = float(np.abs(best["auto"][2] / best["none"][2] - 1).max())
+        out[name] = row
+        print(f"{name:18s} basis none {row['none']['basis']} auto {row['auto']['basis']}  cpu none "
+              f"{row['none']['cpu_s']:.2f} s auto {row['auto']['cpu_s']:.2f} s  ratio {row['cpu_ratio']:.3f}  "
+              f"max|SF_auto/SF_none-1| {row['sf_auto_vs_none']:.1e}  load {os.getloadavg()[0]:.1f}", flush=True)
+    disk = _heavy_disk(False)
+    full = _whirl(reduced_system(disk, reduced=False), 1200.0)
+    target = full[(full > 100) & (full < 410)]
+    unb = _heavy_disk(True)
+    speeds = np.array([300.0, 700.0, 1000.0, 1200.0, 1600.0])
+
+    def h1(**opts) -> np.ndarray:  # noqa: ANN003
+        ds = gf.run(unb, speeds, "ism", stability=False, **opts)
+        dte = ds.dte.transpose("speed", "mesh", ...).values[:, 0, :]
+        k = int(round(reduced_system(unb, **opts).base_period_revolutions))
+        return np.fft.rfft(dte, axis=-1)[:, k] * 2 / dte.shape[-1]
+
+    ref = h1(reduced=False)
+    row = {"whirl_all_modes_hz": target.tolist(), "basis_all_modes": int(reduced_system(disk, reduced=False).basis.shape[1])}
+    for p in ("none", "auto", "all"):
+        r = reduced_system(disk, gyroscopic_partners=p)
+        w = _whirl(r, 1200.0)
+        err = [float(np.abs(w / f - 1).min()) for f in target]
+        dte = h1(gyroscopic_partners=p)
+        row[p] = {"basis": int(r.basis.shape[1]), "whirl_error": err,
+                  "basis_unbalance": int(reduced_system(unb, gyroscopic_partners=p).basis.shape[1]),
+                  "unbalance_dte_error": float((np.abs(dte - ref) / np.abs(ref)).max())}
+        print(f"heavy disk {p:4s} basis {row[p]['basis']} ({row[p]['basis_unbalance']} with the unbalance)  "
+              f"whirl error {err[0]:.1e} / {err[1]:.1e}  unbalance DTE error {row[p]['unbalance_dte_error']:.1e}",
+              flush=True)
+    out["heavy_disk"] = row
+    return out
+
+
 def main(argv=None) -> dict:  # noqa: ANN001
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json")
     ap.add_argument("--no-timing", action="store_true")
     ap.add_argument("--models", nargs="*", default=list(MODELS))
+    ap.add_argument("--partners", action="store_true", help="also the #18 session 5 partner measurements")
+    ap.add_argument("--only-partners", action="store_true", help="only the #18 session 5 partner measurements")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
     res = {"load_before": os.getloadavg()[0]}
+    if args.partners or args.only_partners:
+        res["partners_s5"] = partners()
+    if args.only_partners:
+        res["load_after"] = os.getloadavg()[0]
+        return write_json(res, args.json)
     for name in args.models:
         res[name] = accuracy(name)
     if not args.no_timing:  # the previous default (60 modes) first: the reference of sf_vs_60
