@@ -193,9 +193,10 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
     else:
         idx = np.flatnonzero(~md.rigid_body)
     G = system_gyroscopic_matrix(system)  # + gyroscopic partners, static residual vectors (analysis.ritz)
-    Phi, w, idx = reduced_basis(system, ms, md, idx, G, residual_vectors, partners, linearisation, kinematic_inertia)
+    n_sel, (Phi, w, idx) = idx.size, reduced_basis(system, ms, md, idx, G, residual_vectors, partners, linearisation,
+                                                   kinematic_inertia)
+    zeta = _damping(spec, n_sel, damping, Phi.shape[1] - n_sel)  # a list covers the selected modes
     m = Phi.shape[1]
-    zeta = _damping(spec, idx.size, damping, m - idx.size)
     mass = np.eye(m)
     stiff = np.diag(w**2)
     damp = np.diag(2 * zeta * w)

@@ -234,3 +234,17 @@ def test_anisotropic_overhung_disk_whirl_against_closed_form():
         assert np.abs(got / f - 1).min() < 5e-4
     none = _whirl_frequencies(reduced_system(m, gyroscopic_partners="none"), 1500.0)
     assert np.abs(none / target[0] - 1).min() > 0.1
+
+
+def test_damping_list_sized_for_the_selected_modes_still_fits():
+    """A `[damping] modal` list of `modes` entries stays valid when partners join (the partner columns take
+    the further entries, the last repeated); a shorter list is still an InputError naming damping.modal."""
+    raw = copy.deepcopy(heavy_disk().raw)
+    raw["damping"] = {"modal": list(np.linspace(0.05, 0.1, 40))}
+    r = reduced_system(gf.load(raw))
+    assert r.basis.shape[1] == 41
+    np.testing.assert_allclose(np.diag(r.problem.damping)[-1] / (2 * np.sqrt(np.diag(r.problem.stiffness))[-1]),
+                               0.1, rtol=1e-12)
+    raw["damping"] = {"modal": [0.1] * 39}
+    with pytest.raises(gf.InputError, match="damping.modal"):
+        reduced_system(gf.load(raw))
