@@ -95,10 +95,12 @@ def automatic_partners(md, idx: np.ndarray, G: np.ndarray, speed: float, zeta: f
     return np.setdiff1d(kept, idx)
 
 
-def system_partners(system, md, idx: np.ndarray, G: np.ndarray, tol: float = PARTNER_TOL) -> np.ndarray:
+def system_partners(system, md, idx: np.ndarray, G: np.ndarray, tol: float = PARTNER_TOL,
+                    damping=None) -> np.ndarray:
     """:func:`automatic_partners` of a system's kept modes: at :func:`partner_speed`, with the smallest
-    modal damping factor of ``[damping] modal`` and the weights of :func:`response_weight`."""
-    zeta = float(np.min(system.model.spec.damping.modal))
+    modal damping factor (of ``damping``, default ``[damping] modal``) and the weights of
+    :func:`response_weight`."""
+    zeta = float(np.min(system.model.spec.damping.modal if damping is None else damping))
     return automatic_partners(md, idx, G, partner_speed(system), zeta, response_weight(system, md, zeta), tol)
 
 

@@ -194,7 +194,7 @@ def _reduce(system: System, modes, reduced, damping, selection, contact, lineari
         idx = np.flatnonzero(~md.rigid_body)
     G = system_gyroscopic_matrix(system)  # + gyroscopic partners, static residual vectors (analysis.ritz)
     n_sel, (Phi, w, idx) = idx.size, reduced_basis(system, ms, md, idx, G, residual_vectors, partners, linearisation,
-                                                   kinematic_inertia)
+                                                   kinematic_inertia, damping)
     zeta = _damping(spec, n_sel, damping, Phi.shape[1] - n_sel)  # a list covers the selected modes
     m = Phi.shape[1]
     mass = np.eye(m)

@@ -105,15 +105,16 @@ def basis(system: System, ms: MeanSystem, md, idx: np.ndarray, linearisation: st
 
 
 def reduced_basis(system: System, ms: MeanSystem, md, idx: np.ndarray, G: np.ndarray, residual_vectors: bool,
-                  partners: str, linearisation: str, kinematic_inertia: str
+                  partners: str, linearisation: str, kinematic_inertia: str, damping=None
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(Φ (n, m), circular frequencies (m,) [rad/s], mode indices) of the reduced system: the selected
-    modes ``idx``, their automatic gyroscopic partners (``partners``, :mod:`.partners`, when [G] ≠ 0)
-    and, with ``residual_vectors``, the Ritz pseudo-modes of :func:`basis`."""
+    modes ``idx``, their automatic gyroscopic partners (``partners``, :mod:`.partners`, when [G] ≠ 0;
+    ``damping``: the run's modal factor(s), default ``[damping] modal``) and, with
+    ``residual_vectors``, the Ritz pseudo-modes of :func:`basis`."""
     n_el = int((~md.rigid_body).sum())
     tol = tolerance(partners)
     if tol is not None and idx.size < n_el and np.any(G):
-        idx = np.union1d(idx, system_partners(system, md, idx, G, tol))
+        idx = np.union1d(idx, system_partners(system, md, idx, G, tol, damping))
     if residual_vectors and idx.size < n_el:
         return basis(system, ms, md, idx, linearisation, kinematic_inertia, G)
     return md.shapes[:, idx], 2 * np.pi * md.frequency[idx], idx

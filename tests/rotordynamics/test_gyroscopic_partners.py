@@ -248,3 +248,12 @@ def test_damping_list_sized_for_the_selected_modes_still_fits():
     raw["damping"] = {"modal": [0.1] * 39}
     with pytest.raises(gf.InputError, match="damping.modal"):
         reduced_system(gf.load(raw))
+
+
+def test_run_damping_keyword_enters_the_criterion():
+    """ε ∝ 1/ζ near resonance: the run's `damping` keyword (not only `[damping] modal`) sets ζ, so a lightly
+    damped run takes more partners and a heavily damped one no more than the default."""
+    m = heavy_disk()
+    base = reduced_system(m).basis.shape[1]
+    assert reduced_system(m, damping=0.01).basis.shape[1] > base
+    assert reduced_system(m, damping=0.5).basis.shape[1] <= base
