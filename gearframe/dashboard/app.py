@@ -56,6 +56,13 @@ class Explorer(Views, pn.viewable.Viewer):
     def mode_shape_plot(self, mode: int | None = None) -> hv.Layout:
         return plots.mode_shape(self.modal_ds, self.selected_mode if mode is None else mode, self._system)
 
+    def mode_layout_plot(self, mode: int | None = None, phase: float | None = None) -> hv.Layout:
+        """The deformed train of ``mode`` (default the selected one) at ``phase`` [rad] (default
+        the phase of largest amplitude): side and end views (:mod:`.modeview`)."""
+        from .modeview import mode_layout_plot
+
+        return mode_layout_plot(self.modal_ds, self.selected_mode if mode is None else mode, self._system, phase)
+
     def campbell_plot(self) -> hv.Overlay:
         import numpy as np
 

@@ -123,8 +123,22 @@ class Views(ExplorerState):
         return pn.Row(
             pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)", table,
                       width=560),
-            self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
+            pn.Column(self.mode_layout_view(),
+                      self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
+                      sizing_mode="stretch_width"),
             sizing_mode="stretch_width")
+
+    def mode_layout_view(self) -> pn.viewable.Viewable:
+        """The deformed train of the selected mode with its phase player (modeview.py)."""
+        from .modeview import ModeView
+
+        mv = self.mode_view = ModeView(self.modal_ds, int(self.selected_mode), self._system)
+        return pn.Column(
+            pn.Row(mv.player, pn.pane.Markdown("side view along", margin=(14, 5, 0, 20)), mv.direction),
+            pn.pane.Markdown(mv.caption(), css_classes=["gf-mode-caption"], sizing_mode="stretch_width"),
+            pn.Row(self.hv_pane(mv.side, min_height=360, css_classes=["gf-mode-side"]),
+                   self.hv_pane(mv.end, min_height=360, css_classes=["gf-mode-end"]), sizing_mode="stretch_width"),
+            sizing_mode="stretch_width", css_classes=["gf-mode-layout"])
 
     def _on_mode_pick(self, event: Any) -> None:
         if event.new:

@@ -62,7 +62,8 @@ def svg_plots(app: Any) -> dict[str, Callable[[], Any]]:
 
         return {"planetary layout": lambda: layout_plot(app.model), "modes by type": lambda: modes_plot(app.modal_ds)}
     out.update({"model layout": app.layout_plot, "quasi-static": app.quasi_static_plot,
-                "mode shape": app.mode_shape_plot, "Campbell diagram": app.campbell_plot})
+                "mode shape": app.mode_shape_plot, "mode layout": app.mode_layout_plot,
+                "Campbell diagram": app.campbell_plot})
     if app.result is not None:
         out.update({"SF(TE)": app.sf_te_plot, "SF(te_total)": lambda: app.sf_te_plot(total=True),
                     "dynamic factor": app.dynamic_factor_plot, "DTE at the selected speed": app.dte_plot,

@@ -128,7 +128,7 @@ def test_mode_picked_in_the_table_is_drawn(ran):
         table = view.select(pn.widgets.Tabulator)[0]
         table.selection = [5]
         assert ran.selected_mode == 5
-        shape = ran.modal_view().select(BackendPane)[0].object
+        shape = next(p for p in ran.modal_view().select(BackendPane) if "gf-mode-shape" in p.css_classes).object
         f5 = float(ran.modal_ds.natural_frequency.isel(mode=5))
         assert any(f"{f5:.0f}" in str(ov.opts.get("plot").kwargs.get("title", "")) or f"{f5:.1f}" in str(
             ov.opts.get("plot").kwargs.get("title", "")) for ov in shape) or f"{f5:.0f}" in str(shape), f5
