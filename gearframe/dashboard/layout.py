@@ -120,12 +120,11 @@ class Views(ExplorerState):
                                      disabled=True, sizing_mode="stretch_width", css_classes=["gf-modal-table"],
                                      selection=[int(self.selected_mode)], theme="simple")
         table.param.watch(self._on_mode_pick, "selection")
-        return pn.Row(
-            pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)", table,
-                      width=560),
-            pn.Column(self.mode_layout_view(),
-                      self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
-                      sizing_mode="stretch_width"),
+        return pn.Column(
+            pn.Row(pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)",
+                             table, width=560),
+                   self.mode_layout_view(), sizing_mode="stretch_width"),
+            self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
             sizing_mode="stretch_width")
 
     def mode_layout_view(self) -> pn.viewable.Viewable:
@@ -136,8 +135,8 @@ class Views(ExplorerState):
         return pn.Column(
             pn.Row(mv.player, pn.pane.Markdown("side view along", margin=(14, 5, 0, 20)), mv.direction),
             pn.pane.Markdown(mv.caption(), css_classes=["gf-mode-caption"], sizing_mode="stretch_width"),
-            pn.Row(self.hv_pane(mv.side, min_height=360, css_classes=["gf-mode-side"]),
-                   self.hv_pane(mv.end, min_height=360, css_classes=["gf-mode-end"]), sizing_mode="stretch_width"),
+            self.hv_pane(mv.side, height=380, css_classes=["gf-mode-side"]),
+            self.hv_pane(mv.end, height=380, css_classes=["gf-mode-end"]),
             sizing_mode="stretch_width", css_classes=["gf-mode-layout"])
 
     def _on_mode_pick(self, event: Any) -> None:

@@ -28,8 +28,8 @@ MM = 1e3
 #: phases of the player [deg]: 24 frames per cycle
 PHASES = [15 * k for k in range(24)]
 _GREY = "#b0b0b0"
-_KW = dict(responsive=True, show_grid=True, framewise=False, axiswise=True, shared_axes=False, data_aspect=1,
-           show_legend=False, min_height=300)
+_KW = dict(responsive=True, height=380, show_grid=True, framewise=False, axiswise=True, shared_axes=False,
+           show_legend=False)
 
 
 def _curve(x: np.ndarray, y: np.ndarray, dims: tuple[str, str], part: str, **style: Any) -> hv.Curve:
@@ -84,9 +84,9 @@ def layout_overlays(lay: ml.ModeLayout, phase: float, direction: str = "x") -> t
     side = side.opts(title=f"{head}: side view ({direction}–z)", xlabel="axial position z [mm]",
                      ylabel=f"{direction} [mm]",
                      xlim=_lim(ml.side_view(lay, None, direction), "z", pad),
-                     ylim=_lim(ml.side_view(lay, None, direction), "c", pad), **_KW)
+                     ylim=_lim(ml.side_view(lay, None, direction), "c", pad), **_KW)  # not isotropic: fills the frame
     end = end.opts(title=f"{head}: end view (x–y), markers turn by s·θz", xlabel="x [mm]", ylabel="y [mm]",
-                   xlim=_lim(ml.end_view(lay, None), "x", pad), ylim=_lim(ml.end_view(lay, None), "y", pad), **_KW)
+                   xlim=_lim(ml.end_view(lay, None), "x", pad), ylim=_lim(ml.end_view(lay, None), "y", pad), data_aspect=1, **_KW)  # round circles
     return side, end
 
 
