@@ -4,8 +4,8 @@ Pick a mode in the table: the deformed-layout plots are drawn with the mode's nu
 titles. Step the phase with the player's *next* button, then press *play* and *pause*: the drawn
 node coordinates (read from the page's Bokeh document) equal the node positions + s ψ cos φ of
 the phase the player shows, to 1e-6 mm, with ψ picked by hand from the dashboard state's modal
-dataset (the same state the server builds). Screenshot ``dashboard-modeview.png`` goes to
-``$GEARFRAME_SCREENSHOTS``."""
+dataset (the same state the server builds). Screenshot ``dashboard-modeview.png`` (mode 15, the
+stage's tooth mode) goes to ``$GEARFRAME_SCREENSHOTS``."""
 
 from __future__ import annotations
 
@@ -125,6 +125,9 @@ def test_mode_view_draws_the_picked_mode_and_animates(pg, shots, reference):  # 
     idx = pg.evaluate(_PLAYER)
     assert idx not in (None, 1), idx
     _wait(lambda: _matches(pg, reference, math.radians(15 * idx)), 30, f"phase {15 * idx}° not drawn")
-    pg.wait_for_timeout(800)
+    # the screenshot: the tooth mode of the stage (mode 15, 3090 Hz, 47 % of its strain energy in the mesh)
+    pg.locator(".gf-modal-table .tabulator-row").nth(15).click()
+    pg.locator(".gf-mode-layout", has_text="mode 15 (").wait_for(timeout=60_000)
+    pg.wait_for_timeout(1500)
     pg.screenshot(path=str(shots / "dashboard-modeview.png"), full_page=True)
     _clean(pg)
