@@ -131,12 +131,12 @@ class Views(ExplorerState):
         """The deformed train of the selected mode with its phase player (modeview.py)."""
         from .modeview import ModeView
 
-        mv = self.mode_view = ModeView(self.modal_ds, int(self.selected_mode), self._system)
+        mv = self.mode_view = ModeView(self.modal_ds, int(self.selected_mode), self._system,
+                                       output_backend=self.output_backend)
         return pn.Column(
             pn.Row(mv.player, pn.pane.Markdown("side view along", margin=(14, 5, 0, 20)), mv.direction),
             pn.pane.Markdown(mv.caption(), css_classes=["gf-mode-caption"], sizing_mode="stretch_width"),
-            self.hv_pane(mv.side, height=380, css_classes=["gf-mode-side"]),
-            self.hv_pane(mv.end, height=380, css_classes=["gf-mode-end"]),
+            mv.side_pane, mv.end_pane,
             sizing_mode="stretch_width", css_classes=["gf-mode-layout"])
 
     def _on_mode_pick(self, event: Any) -> None:

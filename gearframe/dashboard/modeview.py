@@ -1,10 +1,10 @@
 """The Modal tab's mode view (issue 16): the deformed train of one mode, drawn and animated.
 
 The coordinates come from :mod:`gearframe.results.mode_layout` (side view along the shafts,
-end view in the x–y plane, undeformed in grey, deformed in colour); this module only turns them
-into HoloViews elements (mm) and drives the phase φ of the cycle with a Panel player. A phase
-step is one ``Stream.event``: HoloViews changes the data of the drawn glyphs in place (no new
-figure), so the animation sends a few kB per frame.
+end view in the x–y plane, undeformed in grey, deformed in colour); this module only draws them
+(mm): as HoloViews overlays for notebooks and the SVG download (:func:`mode_layout_plot`), and
+as Bokeh figures built once for the page (:class:`ModeView`), whose phase φ a Panel player steps
+by replacing the deformed glyphs' data (no new figure: a few kB per frame).
 
 Every element carries a ``part`` column (``"shaft input"``, ``"gear pinion1"``, ``"mesh stage1"``;
 ``"undeformed …"`` for the grey ones) so a reader of the Bokeh document can tell them apart.
@@ -100,33 +100,124 @@ def mode_layout_plot(md: Any, mode: int, system: Any, phase: float | None = None
 
 
 class ModeView:
-    """The mode view of one mode: side and end views as DynamicMaps of one phase stream, a player
-    stepping φ = φ* + 0…345° (φ* the phase of largest amplitude) and the side-view direction."""
+    """The mode view of one mode: side and end views as Bokeh figures built once, a player stepping
+    φ = φ* + 0…345° (φ* the phase of largest amplitude) and the side-view direction (x or y).
 
-    def __init__(self, md: Any, mode: int, system: Any, fraction: float = 0.1, direction: str = "x") -> None:
+    A step replaces the columns of the deformed glyphs' data sources (``part``, ``modeview_z`` /
+    ``modeview_c`` in the side view, ``modeview_ex`` / ``modeview_ey`` in the end view) and nothing
+    else: the same figures, the same sources (a HoloViews DynamicMap re-made its ~30 elements per
+    step, seconds on a loaded machine; ``benchmarks/bench_modeview.py``)."""
+
+    def __init__(self, md: Any, mode: int, system: Any, fraction: float = 0.1, direction: str = "x",
+                 output_backend: str = "canvas") -> None:
         from .layout import named
 
         self.layout = ml.mode_layout(md, mode, system, fraction)
-        self.stream = hv.streams.Stream.define("Phase", phase=0.0, direction=direction)()
         self.player = named(pn.widgets.DiscretePlayer, "phase φ − φ* [deg]", options=PHASES, value=0,
                             interval=250, loop_policy="loop", show_loop_controls=False, width=320,
                             css_classes=["gf-mode-player"])
         self.direction = pn.widgets.RadioButtonGroup(options=["x", "y"], value=direction, width=120,
                                                      css_classes=["gf-mode-direction"])
-        self.player.param.watch(lambda e: self.stream.event(phase=float(np.radians(e.new))), "value")
-        self.direction.param.watch(lambda e: self.stream.event(direction=e.new), "value")
-        self.side = hv.DynamicMap(self._side, streams=[self.stream])
-        self.end = hv.DynamicMap(self._end, streams=[self.stream])
+        self.sources: dict[tuple[int, str], Any] = {}  # (id of the figure, part) -> ColumnDataSource
+        from bokeh.models import DataRange1d, Range1d
+
+        lay = self.layout
+        head = f"Mode {lay.mode} ({lay.frequency:.1f} Hz)"
+        self._pad = 1.5 * lay.fraction * lay.size * MM  # the deformed drawing stays inside at every phase
+        side = ml.side_view(lay, None, direction)
+        self.side_figure = self._figure(f"{head}: side view ({direction}–z)", "axial position z [mm]",
+                                        f"{direction} [mm]", output_backend,
+                                        x_range=Range1d(*_lim(side, "z", self._pad)),
+                                        y_range=Range1d(*_lim(side, "c", self._pad)))
+        self.end_figure = self._figure(f"{head}: end view (x–y), markers turn by s·θz", "x [mm]", "y [mm]",
+                                       output_backend, match_aspect=True)
+        end = ml.end_view(lay, None)
+        (x0, x1), (y0, y1) = _lim(end, "x", self._pad), _lim(end, "y", self._pad)
+        frame = self.end_figure.line([x0, x1, x1, x0], [y0, y0, y1, y1], alpha=0.0)  # fixes the ranges
+        self.end_figure.x_range, self.end_figure.y_range = (DataRange1d(renderers=[frame], range_padding=0.0)
+                                                            for _ in range(2))
+        self._draw_side(direction, build=True)
+        self._draw_end(build=True)
+        self.side_pane = pn.pane.Bokeh(self.side_figure, sizing_mode="stretch_width", height=380,
+                                       css_classes=["gf-mode-side"])
+        self.end_pane = pn.pane.Bokeh(self.end_figure, sizing_mode="stretch_width", height=380,
+                                      css_classes=["gf-mode-end"])
+        self.player.param.watch(lambda _e: self._step(), "value")
+        self.direction.param.watch(lambda _e: self._turn(), "value")
+
+    @staticmethod
+    def _figure(title: str, xlabel: str, ylabel: str, backend: str, **kw: Any) -> Any:
+        from bokeh.models import HoverTool
+        from bokeh.plotting import figure
+
+        fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, sizing_mode="stretch_width",
+                     height=380, tools="pan,wheel_zoom,box_zoom,reset,save", output_backend=backend, **kw)
+        fig.add_tools(HoverTool(tooltips=[("", "@part")]))
+        return fig
 
     def phase(self, step_deg: float) -> float:
         """The drawn phase φ = φ* + step [rad]."""
         return self.layout.phase_max + float(np.radians(step_deg))
 
-    def _side(self, phase: float, direction: str) -> hv.Overlay:
-        return layout_overlays(self.layout, self.layout.phase_max + phase, direction)[0]
+    def _put(self, fig: Any, part: str, cols: dict[str, np.ndarray], build: bool, **style: Any) -> None:
+        from bokeh.models import ColumnDataSource
 
-    def _end(self, phase: float, direction: str) -> hv.Overlay:
-        return layout_overlays(self.layout, self.layout.phase_max + phase, direction)[1]
+        data = {k: np.asarray(v, float) * MM for k, v in cols.items()}
+        data["part"] = [part] * len(next(iter(data.values())))
+        if build:
+            self.sources[id(fig), part] = src = ColumnDataSource(data)
+            x, y = list(cols)
+            fig.line(x, y, source=src, **style)
+        else:
+            self.sources[id(fig), part].data = data
+
+    def _draw_side(self, direction: str, build: bool = False) -> None:
+        colors = _shaft_colors(self.layout)
+        for phase, grey in ((None, True), (self.phase(self.player.value), False)):
+            for key, d in ml.side_view(self.layout, phase, direction).items():
+                kind, name = key.split(" ", 1)
+                shaft = name if kind == "shaft" else self.layout.body(name).shaft
+                part = f"undeformed {key}" if grey else key
+                self._put(self.side_figure, part, {"modeview_z": d["z"], "modeview_c": d["c"]}, build,
+                          color=_GREY if grey else colors[shaft], line_width=2 if kind == "shaft" else 4,
+                          alpha=0.9 if kind == "shaft" else 0.7)
+
+    def _draw_end(self, build: bool = False) -> None:
+        colors = _shaft_colors(self.layout)
+        for phase, grey in ((None, True), (self.phase(self.player.value), False)):
+            for key, d in ml.end_view(self.layout, phase).items():
+                part = f"undeformed {key}" if grey else key
+                if key.startswith("mesh"):
+                    self._put(self.end_figure, part, {"modeview_ex": d["x"], "modeview_ey": d["y"]}, build,
+                              color=_GREY if grey else "black", line_dash="dotted" if grey else "dashed",
+                              line_width=1.5)
+                    continue
+                c = _GREY if grey else colors[self.layout.body(key.split(" ", 1)[1]).shaft]
+                self._put(self.end_figure, part, {"modeview_ex": d["x"], "modeview_ey": d["y"]}, build, color=c,
+                          line_width=2)
+                self._put(self.end_figure, f"{part} marker", {"modeview_ex": d["marker_x"],
+                                                                "modeview_ey": d["marker_y"]}, build,
+                          color=c, line_width=3)
+
+    def _step(self) -> None:
+        """The deformed glyphs at the player's phase (only their sources change)."""
+        direction, phase = self.direction.value, self.phase(self.player.value)
+        for key, d in ml.side_view(self.layout, phase, direction).items():
+            self._put(self.side_figure, key, {"modeview_z": d["z"], "modeview_c": d["c"]}, False)
+        for key, d in ml.end_view(self.layout, phase).items():
+            self._put(self.end_figure, key, {"modeview_ex": d["x"], "modeview_ey": d["y"]}, False)
+            if "marker_x" in d:
+                self._put(self.end_figure, f"{key} marker", {"modeview_ex": d["marker_x"],
+                                                              "modeview_ey": d["marker_y"]}, False)
+
+    def _turn(self) -> None:
+        """The side view along the other direction (undeformed and deformed sources, axis label)."""
+        direction = self.direction.value
+        self._draw_side(direction)
+        lo, hi = _lim(ml.side_view(self.layout, None, direction), "c", self._pad)
+        self.side_figure.y_range.start, self.side_figure.y_range.end = lo, hi
+        self.side_figure.yaxis.axis_label = f"{direction} [mm]"
+        self.side_figure.title.text = self.side_figure.title.text.rsplit("(", 1)[0] + f"({direction}–z)"
 
     def caption(self) -> str:
         lay = self.layout

@@ -39,11 +39,11 @@ def _source(root, part: str) -> ColumnDataSource:
 
 def test_player_moves_the_drawing_in_place(app):
     """A phase step changes the data of the drawn glyphs, not the figure: same Plot and data source
-    objects, deformed node coordinates = positions + s ψ cos φ [mm] (1e-9 mm)."""
+    objects in the pane's document, deformed node coordinates = positions + s ψ cos φ [mm] (1e-9 mm);
+    the undeformed ones stay."""
     md, mode = app.modal_ds, 3
     mv = ModeView(md, mode, app._system)
-    pane = BackendPane(mv.side)
-    root = pane.get_root(Document())
+    root = mv.side_pane.get_root(Document())
     fig = next(iter(root.select({"type": Plot})))
     src = _source(root, "shaft input")
     gear = _source(root, "gear pinion")
@@ -65,17 +65,19 @@ def test_player_moves_the_drawing_in_place(app):
                 z + s * math.cos(phase) * _dof(md, mode, "input", k, "z"), abs=1e-9)
         qx = math.cos(phase) * _dof(md, mode, "input", 1, "x")
         assert np.mean(gear.data["modeview_c"]) == pytest.approx(s * qx, abs=1e-9)  # the pinion's bar centre
+    np.testing.assert_array_equal(_source(root, "undeformed shaft input").data["modeview_z"], z_still)
     mv.direction.value = "y"  # the side view along y: the same figure, y dofs
     c = np.array(_source(root, "shaft input").data["modeview_c"], float)
     i = int(np.argmin(np.abs(z_still - sum(app.model.spec.shafts[0].lengths[:1]) * 1e3)))
     assert c[i] == pytest.approx(s * math.cos(math.radians(345)) * _dof(md, mode, "input", 1, "y"), abs=1e-9)
     assert next(iter(root.select({"type": Plot}))) is fig
+    assert fig.yaxis[0].axis_label == "y [mm]" and fig.title.text.endswith("side view (y–z)")
 
 
 def test_end_view_marker_turns_with_the_phase(app):
     md = app.modal_ds
     mv = ModeView(md, 0, app._system)  # rigid torsion: θ_pinion / θ_wheel = −z_wheel / z_pinion
-    root = BackendPane(mv.end).get_root(Document())
+    root = mv.end_pane.get_root(Document())
     for step in (0, 60):
         mv.player.value = step
         ang = {}
@@ -102,10 +104,10 @@ def test_modal_tab_draws_the_picked_mode(app):
         view.select(pn.widgets.Tabulator)[0].selection = [7]
         assert app.selected_mode == 7
         view = app.modal_view()
-        css = [c for p in view.select(BackendPane) for c in p.css_classes]
+        css = [c for p in view.select(BackendPane) + view.select(pn.pane.Bokeh) for c in p.css_classes]
         assert {"gf-mode-side", "gf-mode-end", "gf-mode-shape"} <= set(css)
         assert app.mode_view.layout.mode == 7
-        side = next(p for p in view.select(BackendPane) if "gf-mode-side" in p.css_classes)
+        side = next(p for p in view.select(pn.pane.Bokeh) if "gf-mode-side" in p.css_classes)
         title = next(iter(side.get_root(Document()).select({"type": Plot}))).title.text
         f7 = float(app.modal_ds.natural_frequency.sel(mode=7))
         assert title.startswith(f"Mode 7 ({f7:.1f} Hz)")

@@ -1,0 +1,62 @@
+"""Issue 16 (mode view): server-side cost of one phase step of the deformed-train animation.
+
+Not a timed test. ``python benchmarks/bench_modeview.py [system] [mode]`` (default type_a_spur 28).
+
+Both paths run in the same process on the same mode, each rendered into a Bokeh document first:
+
+* rebuild: the side and end views re-made as HoloViews overlays at the new phase and put into
+  their panes (new Bokeh figures; a HoloViews DynamicMap re-makes the same elements per step);
+* in place: one step of the :class:`~gearframe.dashboard.modeview.ModeView` player (the deformed
+  glyphs' data sources get new columns; same figures, same sources).
+
+Median of 6 steps each, with the load average (on a shared machine the ratio is what carries over).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import statistics
+import sys
+import time
+
+import holoviews as hv
+import panel as pn
+from bokeh.document import Document
+
+from gearframe.dashboard import ExplorerState
+from gearframe.dashboard.modeview import PHASES, ModeView, layout_overlays
+from gearframe.dashboard.svgexport import BackendPane
+
+
+def main(system: str = "type_a_spur", mode: int = 28) -> None:
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    hv.extension("bokeh")
+    st = ExplorerState(system=system, modes=40)
+    mv = ModeView(st.modal_ds, mode, st._system)
+    steps = PHASES[1:7]
+
+    side, end = (BackendPane(o) for o in layout_overlays(mv.layout, 0.0))
+    doc = Document()
+    doc.add_root(pn.Column(side, end).get_root(doc))
+    rebuild = []
+    for deg in steps:
+        t0 = time.perf_counter()
+        side.object, end.object = layout_overlays(mv.layout, math.radians(deg))
+        rebuild.append(time.perf_counter() - t0)
+
+    doc2 = Document()
+    doc2.add_root(pn.Column(mv.side_pane, mv.end_pane).get_root(doc2))
+    in_place = []
+    for deg in steps:
+        t0 = time.perf_counter()
+        mv.player.value = deg
+        in_place.append(time.perf_counter() - t0)
+    a, b = statistics.median(rebuild), statistics.median(in_place)
+    print(f"{system} mode {mode} ({mv.layout.frequency:.1f} Hz); load average {os.getloadavg()[0]:.1f}; "
+          f"one phase step, server side, median of {len(steps)}: rebuild {a:.3f} s, in place {b:.3f} s, "
+          f"ratio {a / b:.1f}x")
+
+
+if __name__ == "__main__":
+    main(*(sys.argv[1:2] or ["type_a_spur"]), *(int(x) for x in sys.argv[2:3]))
