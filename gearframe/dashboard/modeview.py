@@ -126,11 +126,11 @@ class ModeView:
         self._pad = 1.5 * lay.fraction * lay.size * MM  # the deformed drawing stays inside at every phase
         side = ml.side_view(lay, None, direction)
         self.side_figure = self._figure(f"{head}: side view ({direction}–z)", "axial position z [mm]",
-                                        f"{direction} [mm]", output_backend,
+                                        f"{direction} [mm]", output_backend, css_classes=["gf-mode-side"],
                                         x_range=Range1d(*_lim(side, "z", self._pad)),
                                         y_range=Range1d(*_lim(side, "c", self._pad)))
         self.end_figure = self._figure(f"{head}: end view (x–y), markers turn by s·θz", "x [mm]", "y [mm]",
-                                       output_backend, match_aspect=True)
+                                       output_backend, match_aspect=True, css_classes=["gf-mode-end"])
         end = ml.end_view(lay, None)
         (x0, x1), (y0, y1) = _lim(end, "x", self._pad), _lim(end, "y", self._pad)
         frame = self.end_figure.line([x0, x1, x1, x0], [y0, y0, y1, y1], alpha=0.0)  # fixes the ranges
