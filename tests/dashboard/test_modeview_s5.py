@@ -116,8 +116,12 @@ def test_modal_tab_draws_the_picked_mode(app):
         from gearframe.dashboard.svgexport import svg_plots
 
         assert "mode layout" in svg_plots(app)
+        app.output_backend = "svg"  # the Plot drawing switch reaches the mode view's figures
+        app.modal_view()
+        assert app.mode_view.side_figure.output_backend == app.mode_view.end_figure.output_backend == "svg"
     finally:
         app.selected_mode = 1
+        app.output_backend = "canvas"
 
 
 def test_static_plot_of_a_complex_mode_uses_the_phase_of_largest_amplitude(app):
