@@ -102,6 +102,8 @@ def mode_layout(md: xr.Dataset, mode: int, system: Any, fraction: float = 0.1) -
     amplitude is ``fraction`` × the layout size."""
     if not 0 < fraction <= 1:
         raise ValueError(f"fraction must be in (0, 1], got {fraction}")
+    if int(mode) not in set(md.mode.values.tolist()):
+        raise ValueError(f"mode {mode} is not in the modal dataset (modes {int(md.mode.min())} … {int(md.mode.max())})")
     spec = system.model.spec
     dofs = _node_dofs(md, mode)
     shafts = {}

@@ -80,6 +80,8 @@ def test_scale_is_the_stated_fraction_of_the_layout(one_stage):
     assert lay.scale * amp == pytest.approx(0.2 * size, rel=1e-12)
     with pytest.raises(ValueError, match="fraction"):
         ml.mode_layout(md, mode, system, fraction=0.0)
+    with pytest.raises(ValueError, match="mode 999 is not in the modal dataset"):
+        ml.mode_layout(md, 999, system)
     with pytest.raises(ValueError, match="direction"):
         ml.side_view(lay, 0.0, "z")
 
