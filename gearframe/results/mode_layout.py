@@ -117,8 +117,8 @@ def mode_layout(md: xr.Dataset, mode: int, system: Any, fraction: float = 0.1) -
                    dofs.get((g.shaft, g.node), np.zeros(6))) for g in spec.gears]
     for i, d in enumerate(spec.disks):
         r = math.sqrt(2.0 * d.polar_inertia / d.mass) if d.mass > 0 and d.polar_inertia > 0 else 0.0
-        bodies.append(Body(f"disk{i}", d.shaft, d.node, r, system.node_position[(d.shaft, d.node)],
-                           dofs.get((d.shaft, d.node), np.zeros(6)), kind="disk"))
+        bodies.append(Body(f"disc{i}", d.shaft, d.node, r, system.node_position[(d.shaft, d.node)],
+                           dofs.get((d.shaft, d.node), np.zeros(6)), kind="disc"))
     meshes = {}
     for m in system.meshes[:len(spec.meshes)]:
         if getattr(m.pair, "internal", False):
