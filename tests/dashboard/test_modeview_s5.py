@@ -113,9 +113,14 @@ def test_modal_tab_draws_the_picked_mode(app):
         assert title.startswith(f"Mode 7 ({f7:.1f} Hz)")
         static = app.mode_layout_plot()
         assert "Mode 7" in static[0].opts.get("plot").kwargs["title"]
-        from gearframe.dashboard.svgexport import svg_plots
+        import xml.etree.ElementTree as ET
+
+        from gearframe.dashboard.svgexport import svg_file, svg_plots
 
         assert "mode layout" in svg_plots(app)
+        svg = ET.fromstring(svg_file(app, "mode layout").getvalue())  # the server-side SVG download
+        n_lines = sum(len(o) for o in static)  # curves of the side and end views
+        assert len([e for e in svg.iter() if e.tag.endswith("path")]) >= n_lines
         app.output_backend = "svg"  # the Plot drawing switch reaches the mode view's figures
         app.modal_view()
         assert app.mode_view.side_figure.output_backend == app.mode_view.end_figure.output_backend == "svg"
