@@ -89,8 +89,9 @@ def _cmd_import_ross(a: argparse.Namespace) -> int:
     from .io import from_ross, to_toml
     from .model import load
 
-    model = from_ross(a.file)
-    text = to_toml(model)
+    notes: list[str] = []
+    model = from_ross(a.file, axial_stiffness=a.axial_stiffness, notes=notes)
+    text = to_toml(model, [f"import-ross --axial-stiffness {a.axial_stiffness}: {n}" for n in notes])
     load(tomllib.loads(text), source=a.output)  # what is written must load
     with open(a.output, "w") as fh:
         fh.write(text)
@@ -257,6 +258,10 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("import-ross", help="convert a ROSS rotor file (Rotor.save) into a gearframe/1 model")
     s.add_argument("file", help="ROSS rotor file (.toml)")
     s.add_argument("-o", "--output", required=True, help="gearframe model file to write")
+    s.add_argument("--axial-stiffness", default="auto", metavar="auto|off|VALUE",
+                   help="kzz added on the first bearing of each axially free shaft (ROSS leaves kzz = 0, which "
+                        "gearframe run refuses): 'auto' (default) = that bearing's radial stiffness, a value "
+                        "('2e8 N/m', bare numbers in N/m), or 'off' to keep ROSS's kzz")
     s.set_defaults(func=_cmd_import_ross)
 
     s = sub.add_parser("schema", help="print the JSON Schema of model files")

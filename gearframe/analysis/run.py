@@ -174,24 +174,26 @@ def results_dataset(b, speeds: np.ndarray, sols: list, solver_name: str, options
     spec_full = np.fft.rfft(dte, axis=-1) / N
     spec_full[..., 1:] *= 2.0
     orders_all = np.arange(spec_full.shape[-1]) / b.base_period_revolutions
-    max_order = 10 * max(me.order for me in system.meshes)  # output range (the paper's n_f = 10, §4.3)
+    max_order = 10 * max((me.order for me in system.meshes), default=np.inf)  # output range (the paper's
+    #                   n_f = 10, §4.3); a mesh-free rotor (#18 s5: [[excitations]] only) keeps every order
     keep = orders_all <= max_order + 1e-9
     orders = orders_all[keep]
     spectrum = spec_full[..., keep]
     sf = np.sqrt(np.sum(np.abs(spec_full[..., 1:]) ** 2, axis=-1))  # eq. 33, mean excluded
-    ks = np.array([[e.mesh_stiffness for e in r.mean.excitations.meshes] for r in per])
-    df = np.array([[e.deviation_force for e in r.mean.excitations.meshes] for r in per])
+    S = len(system.meshes)  # (reshaped: a mesh-free rotor has S = 0, issue #18 s5)
+    ks = np.array([[e.mesh_stiffness for e in r.mean.excitations.meshes] for r in per]).reshape(len(per), S, N)
+    df = np.array([[e.deviation_force for e in r.mean.excitations.meshes] for r in per]).reshape(len(per), S, N)
     force = ks * dte - df
     static_force = ms.static_mesh_force
     with np.errstate(divide="ignore", invalid="ignore"):
         dyn_factor = np.max(force, axis=-1) / static_force[None, :]
-    te_qs = np.array([e.te_under_load for e in exc.meshes])
-    e_star = np.array([e.te_no_load for e in exc.meshes])  # e_s(M*), the kinematic (no-load) TE
-    dmin = np.array([e.min_deflection for e in exc.meshes])
-    dmax = np.array([e.max_deflection for e in exc.meshes])
+    te_qs = np.array([e.te_under_load for e in exc.meshes]).reshape(S, N)
+    e_star = np.array([e.te_no_load for e in exc.meshes]).reshape(S, N)  # e_s(M*), the kinematic (no-load) TE
+    dmin = np.array([e.min_deflection for e in exc.meshes]).reshape(S, N)
+    dmax = np.array([e.max_deflection for e in exc.meshes]).reshape(S, N)
     # tooth separation (§5.1): cell deflections follow the dynamic increment of the DTE
     incr = dte - te_qs[None]
-    has = np.array([e.contact_cells > 0 for e in exc.meshes])[None]
+    has = np.array([e.contact_cells > 0 for e in exc.meshes], dtype=bool).reshape(1, S, N)
     partial = np.any(has & (dmin[None] + incr <= 0), axis=-1)
     total = np.any(has & (dmax[None] + incr <= 0), axis=-1)
     for p, s in enumerate(sols):

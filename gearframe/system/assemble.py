@@ -335,6 +335,8 @@ def assemble(model: Model | Any) -> System:
     driver_dof = drv_c[0] if drv_c else dm.index(driver, 0, "rz")
     driving = {gears[m.pinion].shaft for m in spec.meshes}
     terminal = [s.name for s in spec.shafts if s.name not in driving and s.name != driver]
+    if not spec.meshes and not spec.planetary_sets:  # a single rotor is its own load side (#18 s5): its rigid
+        terminal.append(driver)  # rotation is held in the static problem, as a train's is at its load side
     grounded = []
     for s in terminal:
         cs = [coupling_dofs[k] for k, c in enumerate(spec.couplings) if c.shaft == s]

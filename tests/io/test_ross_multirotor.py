@@ -63,7 +63,7 @@ def test_multirotor_frequencies_match_ross():
     Timoshenko element per segment on both sides; ROSS's mesh a line spring, here a constant-stiffness
     mesh over the face). The free axial motions and the train's rotation are gearframe's 3 rigid-body
     modes (ROSS's zero eigenvalues, dropped from the data). The TOML text of the model loads the same."""
-    model = from_ross(_objects())
+    model = from_ross(_objects(), axial_stiffness=None)  # ROSS's kzz = 0 kept (tests/io/test_ross_axial.py: added)
     assert [g["teeth"] for g in model["gears"]] == [328, 23] and model["operation"]["driver"] == "driving"
     assert model["gears"][1]["node"] == 0  # the driven gear on the driven shaft's own node 0
     ds = gf.modal(gf.load(model), n_modes=20, speed=0.0)
