@@ -24,7 +24,6 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.options import KINEMATIC_INERTIAS, LINEARISATIONS
-from ..plugins.base import MemberMotion
 from ..solvers.problem import ContactModel, ParametricProblem
 from ..system import external
 from ..system import speed as speed_module
@@ -35,6 +34,14 @@ from ..system.mean import MeanSystem, mean_system
 from ..system.modal import modes as system_modes
 from ..system.modal import select_modes
 from ..system.sparse import is_sparse
+from .bearing_modes import reduce_at_speed
+from .inertial import (  # noqa: F401  (re-exported: the names lived here before issue #18 s5)
+    _deviation_inertial_force,
+    _kinematic_inertial_force,
+    _planetary_rotation,
+    downstream_rotation,
+    kinematic_rotation,
+)
 
 
 @dataclass
@@ -70,13 +77,15 @@ class ReducedSystem:
 
     def for_speed(self, speed: float) -> ReducedSystem:
         """The reduced system at driver speed ``speed``: ``self``, unless the model has
-        speed-dependent elements (fluid-film bearings); then the system at that speed,
-        reduced on its own pseudo-modes, memoised per speed (:mod:`gearframe.system.speed`)."""
+        speed-dependent elements (fluid-film bearings); then the system at that speed, reduced on
+        the Ritz continuations of this basis's modes (``[solver] bearing_modes = "ritz"``, default)
+        or on its own pseudo-modes (``"recompute"``), memoised per speed (:mod:`gearframe.system.speed`,
+        :mod:`.bearing_modes`)."""
         sys_at = speed_module.at_speed(self.system, float(speed))
         if sys_at is self.system:
             return self
         return self.system.memo(("reduced_at", float(speed), self.build),
-                                lambda: _reduce(sys_at, *self.build))
+                                lambda: reduce_at_speed(self, sys_at))
 
     def at_speed(self, speed: float) -> ParametricProblem:
         """The problem at driver speed ``speed`` [rad/s] (> 0)."""
@@ -172,19 +181,23 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
 
 
 def _reduce(system: System, modes, reduced, damping, selection, contact, linearisation,
-            kinematic_inertia: str = "train", residual_vectors: bool = False) -> ReducedSystem:
+            kinematic_inertia: str = "train", residual_vectors: bool = False,
+            *, md=None) -> ReducedSystem:
+    """``md``: the modes to reduce on, all their elastic modes kept (Ritz modes at another speed,
+    :mod:`.bearing_modes`); default: the system's own modes and the selection of §4.1."""
     spec = system.model.spec
     if not system.meshes and not spec.excitations:
         raise InputError("the model has no mesh and no [[excitations]]: nothing to excite",
                          f"{system.model.source}: meshes")
     ms = mean_system(system)
     exc = ms.excitations
-    md = system_modes(system)
+    tracked = md is not None
+    md = system_modes(system) if md is None else md
     n_el = int((~md.rigid_body).sum())
     m_req = spec.solver.modes if modes is None else int(modes)
     if m_req < 1:
         raise InputError("modes must be >= 1", "modes")
-    if reduced:
+    if reduced and not tracked:
         idx = select_modes(system, min(m_req, n_el), by=selection)
     else:
         idx = np.flatnonzero(~md.rigid_body)
@@ -287,113 +300,3 @@ def _sum(a, b):
     if a is None:
         return b
     return a if b is None else a + b
-
-
-def kinematic_rotation(system: System, mesh_index: int, kinematic_inertia: str = "train") -> np.ndarray:
-    """Rigid rotation (n,) that the deviated kinematics of mesh ``mesh_index`` gives the structure,
-    per unit rotation of its driven member (eq. 1 with eq. 13).
-
-    ``"train"``: everything driven through the mesh turns (:func:`downstream_rotation`), so that
-    every downstream mesh keeps its perfect kinematics — eq. 1 for the whole train.
-    ``"stage"``: only the driven member's own shaft (and what is coupled to it) turns; a
-    downstream mesh then sees the upstream e_s(M*) as an apparent deflection, i.e. eq. 1 is
-    broken for the downstream stage (a modelling alternative the paper leaves open).
-    ``"off"``: no rotation — the I_o Ω̇ terms of eq. 13 from e_s(M*) are left out.
-    """
-    if kinematic_inertia == "off":
-        return np.zeros(system.n)
-    return downstream_rotation(system, mesh_index, stage_only=kinematic_inertia == "stage")
-
-
-def downstream_rotation(system: System, mesh_index: int, stage_only: bool = False) -> np.ndarray:
-    """Rigid rotation (n,) of everything driven through mesh ``mesh_index``, per unit gear rotation
-    (``stage_only``: of the gear's own shaft only)."""
-    spec = system.model.spec
-    gears = {g.name: g for g in spec.gears}
-    me = system.meshes[mesh_index]
-    if me.gear not in gears:  # a planet mesh (issue 15): the driven side is the set's planets and ring
-        return _planetary_rotation(system, me)
-    start = gears[me.gear].shaft
-    down, todo = set(), [start]
-    while todo and not stage_only:
-        sh = todo.pop()
-        if sh in down:
-            continue
-        down.add(sh)
-        todo.extend(gears[m.gear].shaft for m in spec.meshes if gears[m.pinion].shaft == sh)
-    if stage_only:
-        down = {start}
-    ref = float(system.kin.speed_ratio[start])
-    r = np.zeros(system.n)
-    for i, (sh, comp) in enumerate(zip(system.dofs.shaft, system.dofs.component)):
-        base = sh.split(".")[0]
-        if comp == "rz" and base in down:
-            r[i] = float(system.kin.speed_ratio[base]) / ref
-    return r
-
-
-def _kinematic_inertial_force(system: System, exc, Phi: np.ndarray,
-                              kinematic_inertia: str = "train") -> np.ndarray | None:
-    """Inertial excitation of the rigid-body kinematics with deviations (eq. 1, 3, 13).
-
-    With Ω_in imposed, eq. 1 makes the driven side of mesh s turn by
-    δθ_g = −ε_s e_s(M*)/(Rb_gs cos β_bs) beyond the perfect kinematics; the
-    state of reference then accelerates, and −[M] r_s δθ̈_g (the I_o Ω̇ terms of
-    eq. 13, extended to every inertia driven through the mesh) loads the
-    structure. In the angle domain δθ̈ = Ω_in² d²δθ/dφ²: spectral second
-    derivative over the base period, limited to n_f = 10 times the highest
-    mesh order like the ISM filter. Returned per (rad/s)² of driver speed.
-    ``kinematic_inertia`` chooses r_s (:func:`kinematic_rotation`); ``"off"`` returns None.
-    """
-    if kinematic_inertia == "off":
-        return None
-    total = None
-    N = exc.angle.size
-    k = np.fft.rfftfreq(N, d=1.0 / N)  # harmonics of the base period
-    order = k / float(exc.base_period)  # per driver revolution = per rad of φ / (2π)·2π
-    fmax = 10 * max(me.order for me in system.meshes)
-    for s, (me, ex) in enumerate(zip(system.meshes, exc.meshes)):
-        e_star = ex.te_no_load
-        if not np.any(np.abs(e_star - e_star.mean()) > 1e-15):
-            continue
-        dtheta = -me.rotation_sign * e_star / (me.pair.base_radius_gear * np.cos(me.pair.base_helix_angle))
-        spec = np.fft.rfft(dtheta)
-        spec = np.where(order <= fmax, spec * -(order**2), 0.0)  # d²/dφ², φ in rad
-        acc = np.fft.irfft(spec, n=N)  # δθ̈ / Ω_in²
-        r = kinematic_rotation(system, s, kinematic_inertia)
-        h = -(system.mass @ r)[:, None] * acc[None, :]  # (n, N)
-        part = h if Phi is None else Phi.T @ h
-        total = part if total is None else total + part
-    return total
-
-
-def _deviation_inertial_force(system: System, exc, Phi: np.ndarray | None) -> np.ndarray | None:
-    """Σ Φᵀ Ĥ of every deviation's :meth:`~gearframe.plugins.DeviationModel.inertial_force`
-    (eq. 13, e.g. an eccentric member's m e Ω²), per (rad/s)² of driver speed (Ĥ itself for Φ None)."""
-    gears = {g.name: g for g in system.model.spec.gears}
-    total = None
-    for me in system.meshes:
-        for role, gname in (("pinion", me.pinion), ("gear", me.gear)):
-            if gname not in gears or not me.deviations:  # planets and rings (issue 15) carry no such deviations
-                continue
-            g = gears[gname]
-            ratio = float(system.kin.speed_ratio[g.shaft])
-            mass, ip, idia = system.gear_inertia[gname]
-            member = MemberMotion(role, gname, mass, ip, idia, ratio, ratio * exc.angle)
-            for dev in me.deviations:
-                h = dev.inertial_force(me.pair, member)
-                if h is None:
-                    continue
-                f = np.zeros((system.n, exc.angle.size))
-                f[system.dofs.node_dofs(g.shaft, g.node)] = h
-                part = f if Phi is None else Phi.T @ f
-                total = part if total is None else total + part
-    return total
-
-
-def _planetary_rotation(system: System, me) -> np.ndarray:
-    """A planet mesh's driven member (the planet of a sun–planet mesh, the ring of a ring–planet mesh)
-    turning alone: the deviated kinematics of planet meshes stop at that member (issue 15, a simplification)."""
-    r = np.zeros(system.n)
-    r[me.dofs[11]] = 1.0
-    return r

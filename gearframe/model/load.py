@@ -69,6 +69,8 @@ class Model:
                 del data["operation"]["gyroscopic"]
             if data.get("solver", {}).get("residual_vectors") is False:  # #13/#18 session 4: hashed when on
                 del data["solver"]["residual_vectors"]
+            if data.get("solver", {}).get("bearing_modes") == "ritz":  # #18 session 5: hashed when "recompute"
+                del data["solver"]["bearing_modes"]
             for i, m in enumerate(self.spec.meshes):
                 data["meshes"][i]["stiffness"] = {"model": m.stiffness.model,
                                                   **_hash_params("stiffness", m.stiffness)}

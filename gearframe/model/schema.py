@@ -207,6 +207,8 @@ class SolverSpec(Strict):
     modes: int = Field(default=25, ge=1, le=5000)
     #: static residual vectors and gyroscopic partners in the reduced basis (issue #13/#17/#18 session 4)
     residual_vectors: bool = False
+    #: modes at each speed on speed-dependent bearings: Rayleigh–Ritz on the reference speed's (issue #18 s5)
+    bearing_modes: Literal["ritz", "recompute"] = "ritz"
     samples_per_mesh_period: int = Field(default=64, ge=4, le=4096)
 
     def options(self) -> dict[str, Any]:

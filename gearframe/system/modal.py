@@ -137,15 +137,16 @@ def rigid_rotation(system) -> np.ndarray:
     return r
 
 
-def select_modes(system, n_modes: int, by: str = "strain_energy", fmax: float | None = None) -> np.ndarray:
+def select_modes(system, n_modes: int, by: str = "strain_energy", fmax: float | None = None,
+                 md: Modes | None = None) -> np.ndarray:
     """Indices of the retained pseudo-modes (§4.1).
 
     ``by="strain_energy"`` ranks the elastic modes by the share of their strain
     energy stored in the meshes (Σ_s ρ_s), as in the paper; ``by="lowest"``
     takes the lowest elastic modes. ``fmax`` [Hz] excludes modes above it.
-    Returned in increasing frequency.
+    Returned in increasing frequency. ``md``: select among these modes (default: the system's own).
     """
-    md = modes(system)
+    md = modes(system) if md is None else md
     elastic = np.flatnonzero(~md.rigid_body)
     if fmax is not None:
         elastic = elastic[md.frequency[elastic] <= fmax] if np.any(md.frequency[elastic] <= fmax) else elastic
