@@ -7,7 +7,13 @@ tabulated case with the speed-independent parts (mesh cells, [G], rigid basis, f
 recomputed per speed as well, the behaviour before they were shared; "session 3" is the tabulated case
 with only the nominal mean mesh terms recomputed per speed (shared from issue #18 session 4 on).
 
-    python benchmarks/bench_speed_bearings.py [--speeds 8] [--repeat 3]
+Issue #18 session 5: "tabulated" and "journal" (four ``short_journal_bearing``s, cross-coupled, 15 kN)
+reduce each speed on Ritz modes (``[solver] bearing_modes = "ritz"``, the default); "… recompute"
+is the same model with ``bearing_modes = "recompute"`` (a full eigen-solve per speed, as before);
+"journal 446" the journal case with 18 elements per shaft segment (446 dofs instead of 158).
+``--history`` adds the session-3 and unshared cases.
+
+    python benchmarks/bench_speed_bearings.py [--speeds 8] [--repeat 3] [--history]
 """
 
 from __future__ import annotations
@@ -25,43 +31,70 @@ from gearframe.system import excitation as exc_module
 from gearframe.system import speed as speed_module
 
 
-def models():
+def models(bearing_modes: str = "ritz"):
     raw = tomllib.loads(catalog_path("single_stage_spur").read_text())
     tab = copy.deepcopy(raw)
     tab["elements"] = [{"type": "tabulated_bearing", "shaft": b["shaft"], "node": b["node"], "kzz": b["kzz"],
                         "speed": ["10 rad/s", "1600 rad/s"], "kxx": ["3e8 N/m", "5e8 N/m"],
                         "kyy": ["3e8 N/m", "5e8 N/m"]} for b in raw["bearings"]]
     tab["bearings"] = []
+    tab.setdefault("solver", {})["bearing_modes"] = bearing_modes
     return raw, tab
+
+
+def journal(bearing_modes: str = "ritz", elements_per_segment: int | None = None):
+    raw = tomllib.loads(catalog_path("single_stage_spur").read_text())
+    if elements_per_segment:  # a finer shaft mesh (18: 446 dofs; the catalog's own: 158)
+        for s in raw["shafts"]:
+            s["elements_per_segment"] = elements_per_segment
+    dia = {"input": "80 mm", "output": "90 mm"}
+    raw["elements"] = [{"type": "short_journal_bearing", "shaft": b["shaft"], "node": b["node"], "kzz": b["kzz"],
+                        "load": "15 kN", "clearance": "0.08 mm", "length": "40 mm", "diameter": dia[b["shaft"]],
+                        "viscosity": "0.03 Pa*s"} for b in raw["bearings"]]
+    raw["bearings"] = []
+    raw["operation"]["speed"] = {"start": "100 rad/s", "stop": "1500 rad/s", "num": 8}
+    raw.setdefault("solver", {})["bearing_modes"] = bearing_modes
+    return raw
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--speeds", type=int, default=8)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--history", action="store_true", help="also the session-3 and unshared cases")
     a = ap.parse_args()
     speeds = np.linspace(100, 1500, a.speeds)
     out = {}
-    for raw in models():  # warm up imports and numerical libraries (separate model objects: no cache)
-        gf.run(gf.load(raw), speed=[200.0], stability=False)
+    cases = {"constant": lambda: models()[0], "tabulated": lambda: models()[1],
+             "tabulated recompute": lambda: models("recompute")[1],
+             "journal": journal, "journal recompute": lambda: journal("recompute"),
+             "journal 446": lambda: journal("ritz", 18), "journal 446 recompute": lambda: journal("recompute", 18)}
+    if a.history:
+        cases.update({"session 3": lambda: models("recompute")[1], "unshared": lambda: models("recompute")[1]})
+    for make in cases.values():  # warm up imports and numerical libraries (separate model objects: no cache)
+        gf.run(gf.load(make()), speed=[200.0], stability=False)
     shared, nominal = speed_module.shared_memo, exc_module.nominal_terms
     for _ in range(a.repeat):  # fresh model objects each time (no cache); the best of the repeats
-        for label, raw in zip(("constant", "tabulated", "session 3", "unshared"), (*models(), *models()[1:], models()[1])):
+        for label, make in cases.items():
             # "unshared": each speed's copy recomputes its mesh cells, [G], rigid basis, free motions
             speed_module.shared_memo = shared if label != "unshared" else (lambda s, key, build: s.memo(key, build))
             exc_module.nominal_terms = nominal if label != "session 3" else (
                 lambda system, me, th, bl, vectors: exc_module._nominal(me, th, bl, vectors=vectors))
-            t = time.perf_counter()
-            gf.run(gf.load(raw), speed=speeds, stability=False)
-            out[label] = min(out.get(label, np.inf), time.perf_counter() - t)
+            t = time.process_time()
+            gf.run(gf.load(make()), speed=speeds, stability=False)
+            out[label] = min(out.get(label, np.inf), time.process_time() - t)
     speed_module.shared_memo, exc_module.nominal_terms = shared, nominal
-    print(f"{a.speeds} speeds, single-stage spur, ISM, stability off (load + assemble + quasi-static + solve, "
-          f"after a warm-up, best of {a.repeat}):")
+    print(f"{a.speeds} speeds 100-1500 rad/s, single-stage spur, ISM, stability off (load + assemble + quasi-static "
+          f"+ solve; CPU time of this process after a warm-up, best of {a.repeat}):")
     for k, v in out.items():
-        print(f"  {k:<10} {v:7.2f} s")
-    print(f"  ratio tabulated/constant: {out['tabulated'] / out['constant']:.2f}")
-    print(f"  ratio session 3/tabulated: {out['session 3'] / out['tabulated']:.2f} (nominal mesh terms per speed)")
-    print(f"  ratio unshared/constant:  {out['unshared'] / out['constant']:.2f} (geometry recomputed per speed, as before)")
+        print(f"  {k:<20} {v:7.2f} s")
+    print(f"  ratio tabulated/constant:          {out['tabulated'] / out['constant']:.2f}")
+    print(f"  ratio tabulated recompute/ritz:    {out['tabulated recompute'] / out['tabulated']:.2f}")
+    print(f"  ratio journal recompute/ritz:      {out['journal recompute'] / out['journal']:.2f}")
+    print(f"  ratio journal 446 recompute/ritz:  {out['journal 446 recompute'] / out['journal 446']:.2f}")
+    if a.history:
+        print(f"  ratio session 3/tabulated recompute: {out['session 3'] / out['tabulated recompute']:.2f}")
+        print(f"  ratio unshared/constant:  {out['unshared'] / out['constant']:.2f} (geometry recomputed per speed)")
 
 
 if __name__ == "__main__":

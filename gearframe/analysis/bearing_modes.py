@@ -2,25 +2,25 @@
 speed's modes (issue #18 session 5; ``[solver] bearing_modes``).
 
 ``tabulated_bearing`` and ``short_journal_bearing`` change [K_c] (and [C]) with speed, so the
-time-averaged system K̄(Ω) = K_c(Ω) + Σ k_ms V̂ V̂ᵀ (eq. 16–17), its pseudo-modes (eq. 21) and its
-quasi-static state change too. ``"recompute"`` solves the whole eigenproblem at every speed.
-``"ritz"`` (default) keeps the modes Φ₀ of the reference speed Ω₀ (the model's reference speed, the
-first of ``[operation] speed``) that the reduced system kept, and at Ω approximates their
-continuations by Rayleigh–Ritz on
+time-averaged system K̄(Ω) = K_c(Ω) + Σ k_ms V̂ V̂ᵀ (eq. 16–17) and its pseudo-modes (eq. 21) change
+too. ``"recompute"`` solves the whole eigenproblem at every speed. ``"ritz"`` (default) takes the
+modes Φ₀ of the reference speed Ω₀ (the model's reference speed, the first of ``[operation] speed``):
+the kept ones and every elastic mode up to 1.5 × the highest kept frequency (at most twice as many
+as kept), and at Ω solves the eigenproblem of (K̄(Ω), M(Ω)) on
 
-    Q = span[Φ₀, R],   R = K̄(Ω)⁺ P (ΔK Φ₀ − ΔM Φ₀ Λ₀),   ΔK = K̄(Ω) − K̄(Ω₀), ΔM = M(Ω) − M(Ω₀),
+    Q = span[U, Φ₀, R],   R = K̄(Ω)⁺ P (ΔK Φ₀ − ΔM Φ₀ Λ₀),   ΔK = K̄(Ω) − K̄(Ω₀), ΔM = M(Ω) − M(Ω₀),
 
 R the static residual vectors of the bearings' change (the first-order correction of each mode,
-(K̄ − λ₀ M) δφ = −(ΔK − λ₀ ΔM) φ₀, solved at λ = 0; P = I − M U Uᵀ removes the rigid-body modes U).
-The Ritz pairs of (Qᵀ K̄(Ω) Q, Qᵀ M(Ω) Q) are exact where ΔK = 0 and the error of each frequency is
-second order in the residual (K̄(Ω) − λ M) ψ (Rayleigh quotient); each base mode is followed by the
-Ritz vector that overlaps it most (M-weighted, an assignment), so the basis keeps the modes the
-selection of §4.1 chose at Ω₀. The speed's own mean system (static deflection, quasi-static
-excitations, eq. 16–18) is still computed at every speed: it depends on the bearings
+(K̄ − λ₀ M) δφ = −(ΔK − λ₀ ΔM) φ₀, solved at λ = 0, the band's own modes carrying the resonant part;
+P = I − M U Uᵀ, U the rigid-body modes). The pseudo-modes are then selected among the Ritz pairs
+as §4.1 selects them among the modes (strain energy or lowest). Each selected pair must pass the
+residual test ε = ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ ≤ :data:`RESIDUAL_RTOL`: the Rayleigh quotient's error is of
+order ε² relative (2e-2 → measured frequency errors ≤ 2e-5 on a spur unit on short journal bearings
+over 100–1500 rad/s, tests/rotordynamics/test_bearing_modes_s5.py). Otherwise, and when a rigid-body
+mode of Ω₀ is not one at Ω, or with every elastic mode kept (``reduced=False``), the modes are
+recomputed (the ``"recompute"`` path, exactly). The speed's own mean system (static deflection,
+quasi-static excitations, eq. 16–18) is still computed at every speed: it depends on the bearings
 (docs/rotordynamics.md, #18 session 4).
-
-Falls back to ``"recompute"`` (returns None) when every elastic mode is kept (``reduced=False``:
-the Ritz space is then the whole space) or when a rigid-body mode of Ω₀ is not one at Ω.
 """
 
 from __future__ import annotations
@@ -29,16 +29,17 @@ import numpy as np
 import scipy.linalg
 
 from ..system.mean import mean_stiffness
-from ..system.modal import Modes, select_modes
+from ..system.modal import DENSE_LIMIT, Modes, select_modes
 from ..system.modal import modes as system_modes
 from ..system.ritz_basis import compress, pseudo_inverse_solve, symmetric_part
 from ..system.sparse import is_sparse
+from ..system.static import _solve
 
 BEARING_MODES = ("ritz", "recompute")
 #: columns of the Ritz space whose part outside the others is below this share are dropped
 DEPENDENCE_RTOL = 1e-7
-#: Krylov blocks of residual vectors: R, K̄⁺ M R, …
-BLOCKS = 1
+#: shifts σ (geometric over the kept modes' ω²) of the dynamic residual vectors (K̄ − σM)⁻¹ ΔK Φ₀
+SHIFTS = 6
 #: base modes up to (1 + BAND) × the highest kept frequency span the space with the kept ones …
 BAND = 0.5
 #: … at most CAP times as many as the kept modes
@@ -68,6 +69,8 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
     :func:`_space` of ``kept`` and their static residual vectors (module docstring); None when a selected
     Ritz pair's relative residual ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ exceeds :data:`RESIDUAL_RTOL`, or the rigid-body
     modes differ (then the caller recomputes the modes)."""
+    if system.n > DENSE_LIMIT:  # the sparse path's modes are the lowest ones only: not a Ritz base (yet)
+        return None
     md0 = system_modes(base)
     U = md0.shapes[:, md0.rigid_body]
     ms = mean_stiffness(system)
@@ -85,9 +88,14 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
     F = dK @ Phi0
     if (dM.count_nonzero() if is_sparse(dM) else np.any(dM)):
         F = F - (dM @ Phi0) * lam0
-    blocks = [Phi0, pseudo_inverse_solve(K, M, U, np.asarray(F))]
-    for _ in range(BLOCKS - 1):
-        blocks.append(pseudo_inverse_solve(K, M, U, np.asarray(M @ blocks[-1])))
+    E = _range(np.asarray(F))  # ΔK is local (the bearings' dofs): its range has a few directions
+    blocks = [Phi0, pseudo_inverse_solve(K, M, U, E)]
+    lam = lam0[np.isin(S, kept)]
+    for sigma in np.geomspace(lam.min(), lam.max(), SHIFTS) if SHIFTS and lam.size else ():
+        try:  # (K̄ − σ M)⁻¹ E: the dynamic flexibility of the bearings' dofs about the band (rational Krylov)
+            blocks.append(_solve(K - sigma * M, E))
+        except np.linalg.LinAlgError:  # σ on an eigenvalue: that shift is left out
+            continue
     cols = np.column_stack([U, *blocks])  # U inside: its Ritz pairs are the rigid modes, dropped below
     norms = np.sqrt(np.maximum(np.einsum("ij,ij->j", cols, M @ cols), 0.0))
     cols = cols[:, norms > 0] / norms[norms > 0]
@@ -100,14 +108,23 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
         elastic = np.sort(np.argsort(np.linalg.norm(U.T @ (M @ Psi), axis=0))[: Psi.shape[1] - f])
         w2, Psi = w2[elastic], Psi[:, elastic]
         Psi = Psi - U @ (U.T @ (M @ Psi))
-    md = _modes_of(ms, K, U, Psi, w2)
-    idx = select_modes(system, min(n_modes, Psi.shape[1]), by=selection, md=md)
-    KP, MP = K @ Psi[:, idx - f], M @ Psi[:, idx - f]
-    resid = np.linalg.norm(KP - MP * w2[idx - f], axis=0) / np.maximum(np.linalg.norm(KP, axis=0), 1e-300)
-    if not np.all(resid <= RESIDUAL_RTOL):
+    KP = K @ Psi
+    resid = np.linalg.norm(KP - (M @ Psi) * w2, axis=0) / np.maximum(np.linalg.norm(KP, axis=0), 1e-300)
+    good = resid <= RESIDUAL_RTOL  # the converged Ritz pairs: the selection is made among them
+    if int(good.sum()) < min(n_modes, int((~md0.rigid_body).sum())):
         return None
+    md = _modes_of(ms, K, U, Psi[:, good], w2[good])
+    idx = select_modes(system, n_modes, by=selection, md=md)
     keep = np.concatenate([np.arange(f), idx])
     return Modes(md.frequency[keep], md.shapes[:, keep], md.strain_energy_fraction[keep], md.rigid_body[keep])
+
+
+def _range(F: np.ndarray, rtol: float = 1e-10) -> np.ndarray:
+    """Orthonormal columns spanning the range of F (its left singular vectors above ``rtol``)."""
+    if F.shape[1] == 0:
+        return F
+    u, sv, _ = np.linalg.svd(F, full_matrices=False)
+    return u[:, sv > rtol * max(float(sv.max(initial=0.0)), 1e-300)]
 
 
 def _modes_of(ms, K, U: np.ndarray, Psi: np.ndarray, w2: np.ndarray) -> Modes:
