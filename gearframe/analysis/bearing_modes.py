@@ -8,19 +8,27 @@ modes Φ₀ of the reference speed Ω₀ (the model's reference speed, the first
 the kept ones and every elastic mode up to 1.5 × the highest kept frequency (at most twice as many
 as kept), and at Ω solves the eigenproblem of (K̄(Ω), M(Ω)) on
 
-    Q = span[U, Φ₀, R],   R = K̄(Ω)⁺ P (ΔK Φ₀ − ΔM Φ₀ Λ₀),   ΔK = K̄(Ω) − K̄(Ω₀), ΔM = M(Ω) − M(Ω₀),
+    Q = span[U, Φ₀, K̄(Ω)⁺ P E, (K̄(Ω) − σ_k M)⁻¹ E (k = 1…6)],   E = range(ΔK Φ₀ − ΔM Φ₀ Λ₀),
 
-R the static residual vectors of the bearings' change (the first-order correction of each mode,
-(K̄ − λ₀ M) δφ = −(ΔK − λ₀ ΔM) φ₀, solved at λ = 0, the band's own modes carrying the resonant part;
-P = I − M U Uᵀ, U the rigid-body modes). The pseudo-modes are then selected among the Ritz pairs
-as §4.1 selects them among the modes (strain energy or lowest). Each selected pair must pass the
-residual test ε = ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ ≤ :data:`RESIDUAL_RTOL`: the Rayleigh quotient's error is of
-order ε² relative (2e-2 → measured frequency errors ≤ 2e-5 on a spur unit on short journal bearings
-over 100–1500 rad/s, tests/rotordynamics/test_bearing_modes_s5.py). Otherwise, and when a rigid-body
-mode of Ω₀ is not one at Ω, or with every elastic mode kept (``reduced=False``), the modes are
-recomputed (the ``"recompute"`` path, exactly). The speed's own mean system (static deflection,
-quasi-static excitations, eq. 16–18) is still computed at every speed: it depends on the bearings
-(docs/rotordynamics.md, #18 session 4).
+ΔK = K̄(Ω) − K̄(Ω₀), ΔM = M(Ω) − M(Ω₀); U the rigid-body modes, P = I − M U Uᵀ. The first-order
+change of mode j solves (K̄ − λ_j M) δφ_j = −(ΔK − λ_j ΔM) φ_j: its right-hand side lies in E, which
+has a few directions only (ΔK lives on the bearings' dofs), and (K̄ − σM)⁻¹ E at σ = 0 (the static
+residual vectors) and at six shifts σ_k spread geometrically over the kept modes' ω² (a rational
+Krylov space) carry its dynamic flexibility across the band. The pseudo-modes are then selected among
+the converged Ritz pairs — residual ε = ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ ≤ :data:`RESIDUAL_RTOL`, the Rayleigh
+quotient's error being of order ε² — as §4.1 selects them among the modes (strain energy or lowest).
+Measured against the full eigen-solve on a spur unit on short journal bearings over 100–1500 rad/s
+(tests/rotordynamics/test_bearing_modes_s5.py): the same modes, frequencies within 4e-8 (158 dofs)
+and 1.6e-6 (446 dofs).
+
+The modes are recomputed (the ``"recompute"`` path, exactly) when the Ritz space would exceed
+:data:`RITZ_SHARE` of the dofs (its cost then reaches the full solve's: measured on 158 dofs, where the
+Ritz step was 1.35× slower, while on 446 dofs it is 1.31× faster), when fewer Ritz pairs converge than
+are kept, when a rigid-body mode of Ω₀ is not one at Ω, with every elastic mode kept
+(``reduced=False``), and above :data:`~gearframe.system.modal.DENSE_LIMIT` dofs (the sparse path
+computes the lowest modes only; the Ritz base would need its selection — left for later). The
+speed's own mean system (static deflection, quasi-static excitations, eq. 16–18) is still computed at
+every speed: it depends on the bearings (docs/rotordynamics.md, #18 session 4).
 """
 
 from __future__ import annotations
@@ -44,8 +52,10 @@ SHIFTS = 6
 BAND = 0.5
 #: … at most CAP times as many as the kept modes
 CAP = 2
-#: a selected Ritz pair is accepted when ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ is below this (else the modes are recomputed)
+#: a Ritz pair is converged (selectable) when ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ is below this
 RESIDUAL_RTOL = 2e-2
+#: the Ritz step is used when its space has at most this share of the dofs (else the full solve is as cheap)
+RITZ_SHARE = 0.5
 #: a rigid-body mode U of Ω₀ must keep ‖K̄(Ω) U‖ below this share of ‖K̄(Ω)‖ ‖U‖
 RIGID_RTOL = 1e-9
 
@@ -89,6 +99,8 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
     if (dM.count_nonzero() if is_sparse(dM) else np.any(dM)):
         F = F - (dM @ Phi0) * lam0
     E = _range(np.asarray(F))  # ΔK is local (the bearings' dofs): its range has a few directions
+    if S.size + E.shape[1] * (1 + SHIFTS) > RITZ_SHARE * system.n:
+        return None  # a Ritz space this close to the whole space costs as much as the full solve
     blocks = [Phi0, pseudo_inverse_solve(K, M, U, E)]
     lam = lam0[np.isin(S, kept)]
     for sigma in np.geomspace(lam.min(), lam.max(), SHIFTS) if SHIFTS and lam.size else ():

@@ -27,8 +27,11 @@ SPEEDS = [300.0, 800.0, 1500.0]
 UNBALANCE = {"model": "unbalance", "shaft": "input", "node": 1, "amount": "2e-4 kg*m"}
 
 
-def _raw(bearing_modes: str = "ritz") -> dict:
+def _raw(bearing_modes: str = "ritz", elements_per_segment: int | None = None) -> dict:
     raw = tomllib.loads(catalog_path("single_stage_spur").read_text())
+    if elements_per_segment:
+        for s in raw["shafts"]:
+            s["elements_per_segment"] = elements_per_segment
     dia = {"input": "80 mm", "output": "90 mm"}
     raw["elements"] = [{"type": "short_journal_bearing", "shaft": b["shaft"], "node": b["node"], "kzz": b["kzz"],
                         "load": "15 kN", "clearance": "0.08 mm", "length": "40 mm", "diameter": dia[b["shaft"]],
@@ -40,23 +43,49 @@ def _raw(bearing_modes: str = "ritz") -> dict:
     return raw
 
 
+@pytest.fixture(autouse=True)
+def _ritz_on_small_models(monkeypatch):
+    """158 dofs: by default the Ritz step is skipped there (its space would exceed RITZ_SHARE of the
+    dofs, as costly as the full solve); the method is checked on it all the same."""
+    monkeypatch.setattr(bm, "RITZ_SHARE", np.inf)
+
+
 @pytest.fixture(scope="module")
 def base():
     return reduced_system(gf.load(_raw()), modes=25)
 
 
+def test_ritz_is_skipped_where_it_would_not_pay(monkeypatch):
+    monkeypatch.setattr(bm, "RITZ_SHARE", 0.5)
+    b = reduced_system(gf.load(_raw()), modes=25)
+    s = speed_module.at_speed(b.system, 800.0)
+    assert bm.ritz_modes(b.system, s, b.mode_index, 25, "strain_energy") is None  # 158 dofs
+
+
 def test_ritz_frequencies_match_the_full_eigen_solve(base):
     """At 300, 800, 1500 rad/s the Ritz pseudo-modes are the modes a full eigen-solve selects (same
-    strain-energy selection), frequencies within 1e-4 (measured ≤ 2e-5) and shapes' MAC > 0.999; the
+    strain-energy selection), frequencies within 1e-5 (measured ≤ 2.4e-7) and shapes' MAC > 0.999; the
     stiffness change of the films is large: the base modes alone (no residual vectors) are > 1e-3 off."""
+    _check_frequencies(base, rtol=1e-5)
+
+
+@pytest.mark.slow
+def test_ritz_frequencies_match_the_full_eigen_solve_446_dofs(monkeypatch):
+    """The same on a finer shaft mesh (18 elements per segment, 446 dofs), where the default RITZ_SHARE
+    uses the Ritz step: within 1e-5 (measured 1.6e-6)."""
+    monkeypatch.setattr(bm, "RITZ_SHARE", 0.5)
+    _check_frequencies(reduced_system(gf.load(_raw(elements_per_segment=18)), modes=25), rtol=1e-5)
+
+
+def _check_frequencies(base, rtol: float) -> None:
     for v in SPEEDS:
         s = speed_module.at_speed(base.system, v)
         exact = _modes(s, None)
         sel = select_modes(s, 25, md=exact)
         r = bm.ritz_modes(base.system, s, base.mode_index, 25, "strain_energy")
-        assert r is not None  # accepted by the residual test, not a silent fallback
+        assert r is not None  # enough converged Ritz pairs: not a silent fallback
         el = ~r.rigid_body
-        np.testing.assert_allclose(r.frequency[el], exact.frequency[sel], rtol=1e-4)
+        np.testing.assert_allclose(r.frequency[el], exact.frequency[sel], rtol=rtol)
         M = s.mass
         mac = np.abs(np.einsum("ij,ij->j", r.shapes[:, el], M @ exact.shapes[:, sel]))
         assert mac.min() > 0.999
@@ -70,9 +99,9 @@ def test_ritz_frequencies_match_the_full_eigen_solve(base):
 
 @pytest.mark.slow
 def test_ritz_run_matches_recompute_sf_te_and_unbalance_response():
-    """gf.run with "ritz" against "recompute" at 100–1500 rad/s: SF(TE) within 1e-3 of the larger
-    (measured below 1e-4) and the input node's unbalance response (x, y, synchronous harmonic) within
-    1e-3 of its amplitude."""
+    """gf.run with "ritz" against "recompute" at 100–1500 rad/s: SF(TE) within 1e-4 (measured ≤ 1.1e-6)
+    and the input node's unbalance response (x, y, synchronous harmonic) within 1e-4 of its amplitude
+    (measured ≤ 5.7e-7)."""
     speeds = np.array([100.0, 300.0, 800.0, 1500.0])
     out = {}
     for mode in ("recompute", "ritz"):
@@ -90,9 +119,9 @@ def test_ritz_run_matches_recompute_sf_te_and_unbalance_response():
             resp.append(np.fft.rfft(x[dofs], axis=-1)[:, k] * 2 / x.shape[-1])
         out[mode] = (ds.sf_te.values, np.array(resp))
     sf0, sf1 = out["recompute"][0], out["ritz"][0]
-    np.testing.assert_allclose(sf1, sf0, rtol=1e-3)
+    np.testing.assert_allclose(sf1, sf0, rtol=1e-4)
     u0, u1 = out["recompute"][1], out["ritz"][1]
-    assert np.all(np.abs(u1 - u0).max(axis=1) <= 1e-3 * np.abs(u0).max(axis=1))
+    assert np.all(np.abs(u1 - u0).max(axis=1) <= 1e-4 * np.abs(u0).max(axis=1))
 
 
 def test_fallback_is_the_recompute_path(monkeypatch):
