@@ -41,6 +41,7 @@ from ..system.modal import DENSE_LIMIT, Modes, select_modes
 from ..system.modal import modes as system_modes
 from ..system.ritz_basis import compress, pseudo_inverse_solve, symmetric_part
 from ..system.sparse import is_sparse
+from ..system.speed import shared_memo
 from ..system.static import _solve
 
 BEARING_MODES = ("ritz", "recompute")
@@ -82,6 +83,10 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
     if system.n > DENSE_LIMIT:  # the sparse path's modes are the lowest ones only: not a Ritz base (yet)
         return None
     md0 = system_modes(base)
+    S = _space(md0, kept)
+    touched = shared_memo(base, "bearing_modes_dofs", lambda: _touched(base))
+    if S.size + min(touched, S.size) * (1 + SHIFTS) > RITZ_SHARE * system.n:
+        return None  # the space could come close to the whole space (checked again below, exactly)
     U = md0.shapes[:, md0.rigid_body]
     ms = mean_stiffness(system)
     K = _mat(symmetric_part(ms.stiffness))
@@ -90,7 +95,6 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
         scale = float(np.abs(K.diagonal()).max()) * float(np.abs(U).max())
         if float(np.abs(K @ U).max()) > RIGID_RTOL * scale:
             return None  # a free motion of Ω₀ is held at Ω: the base's rigid basis does not apply
-    S = _space(md0, kept)
     Phi0 = md0.shapes[:, S]
     lam0 = (2 * np.pi * md0.frequency[S]) ** 2
     dK = K - _mat(symmetric_part(mean_stiffness(base).stiffness))
@@ -129,6 +133,17 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
     idx = select_modes(system, n_modes, by=selection, md=md)
     keep = np.concatenate([np.arange(f), idx])
     return Modes(md.frequency[keep], md.shapes[:, keep], md.strain_energy_fraction[keep], md.rigid_body[keep])
+
+
+def _touched(base) -> int:
+    """How many dofs the speed-dependent elements' K and M act on (nonzero rows at the reference
+    speed): a bound on the rank of ΔK Φ₀ − ΔM Φ₀ Λ₀."""
+    rows = set()
+    for inst, idx, ratio in base.speed_elements:
+        Me, Ke, _ = inst.matrices_at(ratio * base.reference_speed)
+        nz = np.any(np.asarray(Ke) != 0, axis=1) | np.any(np.asarray(Me) != 0, axis=1)
+        rows.update(int(i) for i in np.asarray(idx)[nz])
+    return len(rows)
 
 
 def _range(F: np.ndarray, rtol: float = 1e-10) -> np.ndarray:
