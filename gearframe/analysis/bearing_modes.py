@@ -37,7 +37,7 @@ import numpy as np
 import scipy.linalg
 
 from ..system.mean import mean_stiffness
-from ..system.modal import DENSE_LIMIT, Modes, select_modes
+from ..system.modal import DENSE_LIMIT, Modes
 from ..system.modal import modes as system_modes
 from ..system.ritz_basis import compress, pseudo_inverse_solve, symmetric_part
 from ..system.sparse import is_sparse
@@ -74,12 +74,14 @@ def _space(md0, kept: np.ndarray) -> np.ndarray:
     return np.union1d(kept, band)
 
 
-def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> Modes | None:
-    """The rigid-body modes of ``base`` and the ``n_modes`` pseudo-modes of ``system`` (``base`` at another
-    speed) selected by ``selection`` (§4.1) among the Ritz pairs of the space of ``base``'s modes
-    :func:`_space` of ``kept`` and their static residual vectors (module docstring); None when a selected
-    Ritz pair's relative residual ‖K̄ψ − λMψ‖ / ‖K̄ψ‖ exceeds :data:`RESIDUAL_RTOL`, or the rigid-body
-    modes differ (then the caller recomputes the modes)."""
+def ritz_modes(base, system, kept: np.ndarray, n_modes: int) -> Modes | None:
+    """Modes of ``system`` (``base`` at another speed) for the reduction of §4.1: the rigid-body modes of
+    ``base``, then the converged Ritz pairs (‖K̄ψ − λMψ‖ / ‖K̄ψ‖ ≤ :data:`RESIDUAL_RTOL`) of the space of
+    ``base``'s modes :func:`_space` of ``kept`` and the residual vectors (module docstring), in increasing
+    frequency, with their mesh strain-energy shares. The caller selects among them as among modes
+    (and finds gyroscopic partners among them). None when fewer than ``n_modes`` pairs converge, when
+    the rigid-body modes differ, or when the space would not be much smaller than the system (then the
+    caller recomputes the modes)."""
     if system.n > DENSE_LIMIT:  # the sparse path's modes are the lowest ones only: not a Ritz base (yet)
         return None
     md0 = system_modes(base)
@@ -129,10 +131,7 @@ def ritz_modes(base, system, kept: np.ndarray, n_modes: int, selection: str) -> 
     good = resid <= RESIDUAL_RTOL  # the converged Ritz pairs: the selection is made among them
     if int(good.sum()) < min(n_modes, int((~md0.rigid_body).sum())):
         return None
-    md = _modes_of(ms, K, U, Psi[:, good], w2[good])
-    idx = select_modes(system, n_modes, by=selection, md=md)
-    keep = np.concatenate([np.arange(f), idx])
-    return Modes(md.frequency[keep], md.shapes[:, keep], md.strain_energy_fraction[keep], md.rigid_body[keep])
+    return _modes_of(ms, K, U, Psi[:, good], w2[good])
 
 
 def _touched(base) -> int:
@@ -180,5 +179,5 @@ def reduce_at_speed(rs, system):
     if reduced and rs.system.model.spec.solver.bearing_modes == "ritz":
         kept = rs.mode_index[~system_modes(rs.system).rigid_body[rs.mode_index]]
         m_req = rs.system.model.spec.solver.modes if rs.build[0] is None else int(rs.build[0])
-        md = ritz_modes(rs.system, system, kept, m_req, rs.build[3])
+        md = ritz_modes(rs.system, system, kept, m_req)
     return _reduce(system, *rs.build, md=md)

@@ -183,22 +183,21 @@ def reduced_system(model, *, modes: int | None = None, reduced: bool = True, dam
 def _reduce(system: System, modes, reduced, damping, selection, contact, linearisation,
             kinematic_inertia: str = "train", residual_vectors: bool = False,
             *, md=None) -> ReducedSystem:
-    """``md``: the modes to reduce on, all their elastic modes kept (Ritz modes at another speed,
-    :mod:`.bearing_modes`); default: the system's own modes and the selection of §4.1."""
+    """``md``: the modes to select the pseudo-modes from (Ritz modes at another speed,
+    :mod:`.bearing_modes`); default: the system's own."""
     spec = system.model.spec
     if not system.meshes and not spec.excitations:
         raise InputError("the model has no mesh and no [[excitations]]: nothing to excite",
                          f"{system.model.source}: meshes")
     ms = mean_system(system)
     exc = ms.excitations
-    tracked = md is not None
     md = system_modes(system) if md is None else md
     n_el = int((~md.rigid_body).sum())
     m_req = spec.solver.modes if modes is None else int(modes)
     if m_req < 1:
         raise InputError("modes must be >= 1", "modes")
-    if reduced and not tracked:
-        idx = select_modes(system, min(m_req, n_el), by=selection)
+    if reduced:
+        idx = select_modes(system, min(m_req, n_el), by=selection, md=md)
     else:
         idx = np.flatnonzero(~md.rigid_body)
     G = system_gyroscopic_matrix(system)

@@ -59,7 +59,7 @@ def test_ritz_is_skipped_where_it_would_not_pay(monkeypatch):
     monkeypatch.setattr(bm, "RITZ_SHARE", 0.5)
     b = reduced_system(gf.load(_raw()), modes=25)
     s = speed_module.at_speed(b.system, 800.0)
-    assert bm.ritz_modes(b.system, s, b.mode_index, 25, "strain_energy") is None  # 158 dofs
+    assert bm.ritz_modes(b.system, s, b.mode_index, 25) is None  # 158 dofs
 
 
 def test_ritz_frequencies_match_the_full_eigen_solve(base):
@@ -82,9 +82,9 @@ def _check_frequencies(base, rtol: float) -> None:
         s = speed_module.at_speed(base.system, v)
         exact = _modes(s, None)
         sel = select_modes(s, 25, md=exact)
-        r = bm.ritz_modes(base.system, s, base.mode_index, 25, "strain_energy")
+        r = bm.ritz_modes(base.system, s, base.mode_index, 25)
         assert r is not None  # enough converged Ritz pairs: not a silent fallback
-        el = ~r.rigid_body
+        el = select_modes(s, 25, md=r)  # the selection of §4.1 among the Ritz pairs
         np.testing.assert_allclose(r.frequency[el], exact.frequency[sel], rtol=rtol)
         M = s.mass
         mac = np.abs(np.einsum("ij,ij->j", r.shapes[:, el], M @ exact.shapes[:, sel]))
@@ -137,3 +137,19 @@ def test_bad_bearing_modes_is_an_input_error():
     raw = _raw("fast")
     with pytest.raises(gf.InputError, match="bearing_modes"):
         gf.load(raw)
+
+
+@pytest.mark.slow
+def test_ritz_with_residual_vectors_keeps_the_partners_of_recompute():
+    """With ``residual_vectors = true`` the gyroscopic partners are found among the Ritz pairs as among
+    the modes: at 800 rad/s the same kept modes and partners (frequencies within 1e-5) and a basis of
+    the same size as "recompute"."""
+    out = {}
+    for mode in ("recompute", "ritz"):
+        raw = _raw(mode)
+        raw["solver"]["residual_vectors"] = True
+        b = reduced_system(gf.load(raw), modes=25).for_speed(800.0)
+        k = b.mode_index.size
+        out[mode] = (b.basis.shape[1], k, np.sqrt(np.diag(b.problem.stiffness)[:k]))
+    assert out["ritz"][:2] == out["recompute"][:2] and out["ritz"][1] > 25  # partners added
+    np.testing.assert_allclose(out["ritz"][2], out["recompute"][2], rtol=1e-5)
