@@ -44,7 +44,6 @@ from ..system.sparse import is_sparse
 from ..system.speed import shared_memo
 from ..system.static import _solve
 
-BEARING_MODES = ("ritz", "recompute")
 #: columns of the Ritz space whose part outside the others is below this share are dropped
 DEPENDENCE_RTOL = 1e-7
 #: shifts σ (geometric over the kept modes' ω²) of the dynamic residual vectors (K̄ − σM)⁻¹ ΔK Φ₀
