@@ -71,6 +71,8 @@ class Model:
                 del data["solver"]["residual_vectors"]
             if data.get("solver", {}).get("gyroscopic_partners") == "auto":  # #18 session 5: hashed when not
                 del data["solver"]["gyroscopic_partners"]
+            if data.get("solver", {}).get("bearing_modes") == "ritz":  # #18 session 5: hashed when "recompute"
+                del data["solver"]["bearing_modes"]
             for i, m in enumerate(self.spec.meshes):
                 data["meshes"][i]["stiffness"] = {"model": m.stiffness.model,
                                                   **_hash_params("stiffness", m.stiffness)}

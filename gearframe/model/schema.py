@@ -209,6 +209,8 @@ class SolverSpec(Strict):
     residual_vectors: bool = False
     #: gyroscopic partner modes added to the strain-energy selection (issue #18 session 5)
     gyroscopic_partners: Literal["auto", "all", "none"] = "auto"
+    #: modes at each speed on speed-dependent bearings: Rayleigh–Ritz on the reference speed's (issue #18 s5)
+    bearing_modes: Literal["ritz", "recompute"] = "ritz"
     samples_per_mesh_period: int = Field(default=64, ge=4, le=4096)
 
     def options(self) -> dict[str, Any]:
