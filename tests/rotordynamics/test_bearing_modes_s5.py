@@ -90,7 +90,7 @@ def _check_frequencies(base, rtol: float) -> None:
         mac = np.abs(np.einsum("ij,ij->j", r.shapes[:, el], M @ exact.shapes[:, sel]))
         assert mac.min() > 0.999
         # frozen base modes projected on K̄(Ω) (Rayleigh–Ritz without the residual vectors)
-        P0 = _modes(base.system, None).shapes[:, base.mode_index]
+        P0 = _modes(base.system, None).shapes[:, select_modes(base.system, 25)]  # without gyroscopic partners
         K = bm._mat(bm.symmetric_part(bm.mean_stiffness(s).stiffness))
         w2 = np.linalg.eigvalsh(P0.T @ (K @ P0))
         frozen = np.sqrt(np.maximum(w2, 0)) / (2 * np.pi)
