@@ -29,6 +29,21 @@ _TOGGLE_CSS = """
 """
 
 
+#: the assembly summary (monospace columns) wraps inside its box instead of running off its right edge
+_SUMMARY_CSS = ":host pre { white-space: pre-wrap; overflow-wrap: anywhere; overflow-x: hidden; margin: 0; }"
+
+#: narrowest plot of the Sweep tab [px] (defect 8: plots side by side were squeezed to 40 px frames)
+MIN_PLOT_WIDTH = 440
+
+
+def stacked(*panes: Any, min_width: int = MIN_PLOT_WIDTH) -> list[Any]:
+    """The panes one per row, each stretched to the column's width and never below ``min_width``."""
+    for p in panes:
+        p.min_width = min_width
+        p.sizing_mode = "stretch_width"
+    return list(panes)
+
+
 class Fast(pn.theme.Fast):
     """The Fast design without its web font (Open Sans from an external host).
 
@@ -96,8 +111,7 @@ class Views(ExplorerState):
                 pn.Column(self.hv_pane(self.layout_plot(), min_height=360),
                           "#### Assembly",
                           pn.pane.Str(self._system.summary(), sizing_mode="stretch_width", css_classes=["gf-summary"],
-                                      styles={"font-size": "11px", "overflow-x": "auto", "white-space": "pre-wrap",
-                                              "max-width": "100%"}),
+                                      styles={"font-size": "11px"}, stylesheets=[_SUMMARY_CSS]),
                           sizing_mode="stretch_width"),
                 sizing_mode="stretch_width"),
             sizing_mode="stretch_width", css_classes=["gf-overview"])
@@ -179,9 +193,7 @@ class Views(ExplorerState):
         return pn.Row(
             self.sweep_controls(),
             pn.Column(
-                self.sf_pane,
-                pn.Row(self.sf_total_pane, self.df_pane, sizing_mode="stretch_width"),
-                pn.Row(self.dte_pane, self.spectrum_pane, sizing_mode="stretch_width"),
+                *stacked(self.sf_pane, self.sf_total_pane, self.df_pane, self.dte_pane, self.spectrum_pane),
                 pn.widgets.Select.from_param(self.param.waterfall_mesh, name="Waterfall of mesh", width=200),
                 self.waterfall_pane,
                 sizing_mode="stretch_width"),
@@ -211,7 +223,8 @@ class Views(ExplorerState):
     def tabs(self) -> pn.Tabs:
         return pn.Tabs(("Model", pn.panel(self.overview_view)), ("Quasi-static", pn.panel(self.quasi_static_view)),
                        ("Modal", pn.Column(pn.widgets.IntSlider.from_param(self.param.selected_mode,
-                                                                           name="Mode shape of mode", width=320),
+                                                                           name="Mode shape of mode", width=320,
+                                                                           css_classes=["gf-mode-slider"]),
                                            pn.panel(self.modal_view), sizing_mode="stretch_width")),
                        ("Campbell", pn.panel(self.campbell_view)),
                        ("Sweep", self.sweep_view()), ("Compare", self.compare_view()),

@@ -35,7 +35,21 @@ __all__ = [
     "spectrum_xlabel", "speed_text",
 ]
 
-_KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False)
+
+
+def _readable_ticks(plot: Any, element: Any) -> None:
+    """Bokeh hook: a tick label that would overlap its neighbour is left out (``NoOverlap``), so a
+    narrow plot shows fewer speeds instead of a smear of digits (defect 8); Bokeh's ``BasicTicker``
+    asks for 6 ticks."""
+    from bokeh.models import NoOverlap
+
+    fig = plot.state
+    for ax in [*fig.xaxis, *fig.yaxis]:
+        ax.major_label_policy = NoOverlap(min_distance=8)
+
+
+_KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False,
+           hooks=[_readable_ticks])
 
 #: marker of each flagged condition on the speed curves
 MARKERS = {"contact loss": ("triangle", "#D55E00"), "unstable": ("square", "#CC0000"),

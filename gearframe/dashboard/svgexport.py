@@ -18,7 +18,7 @@ from typing import Any
 
 import panel as pn
 
-__all__ = ["svg_plots", "svg_file", "svg_widgets", "BACKENDS", "BackendPane", "set_output_backend"]
+__all__ = ["svg_plots", "svg_file", "svg_widgets", "BACKENDS", "BackendPane", "set_output_backend", "name_save_files"]
 
 #: Bokeh's output backends offered by the *Plot drawing* switch
 BACKENDS = ("canvas", "svg")
@@ -49,7 +49,28 @@ class BackendPane(pn.pane.HoloViews):
     def _get_model(self, doc: Any, root: Any = None, parent: Any = None, comm: Any = None) -> Any:
         model = super()._get_model(doc, root, parent, comm)
         set_output_backend(model, self._backend_of())
+        name_save_files(model)
         return model
+
+
+def name_save_files(model: Any) -> int:
+    """Give every toolbar *save* of ``model``'s plots a file name (``gearframe-<title>``).
+
+    Bokeh's SaveTool asks ``prompt("Enter filename")`` when its ``filename`` is None (BokehJS
+    ``SaveToolView.doit``): a browser that blocks dialogs (headless chromium dismisses them)
+    then saves nothing. Returns the number of tools named."""
+    from bokeh.models import Plot, SaveTool
+
+    if model is None or not hasattr(model, "select"):
+        return 0
+    n = 0
+    for fig in model.select({"type": Plot}):
+        title = getattr(getattr(fig, "title", None), "text", "") or "plot"
+        for tool in fig.toolbar.tools:
+            if isinstance(tool, SaveTool) and tool.filename is None:
+                tool.filename = f"gearframe-{_slug(title.split(' (')[0])}"
+                n += 1
+    return n
 
 
 def svg_plots(app: Any) -> dict[str, Callable[[], Any]]:
@@ -117,4 +138,5 @@ def svg_widgets(app: Any) -> tuple[Any, Any]:
 
 
 def _slug(name: str | None) -> str:
-    return "".join(c if c.isalnum() else "-" for c in (name or "plot")).strip("-").lower() or "plot"
+    s = "".join(c if c.isalnum() else "-" for c in (name or "plot")).lower()
+    return "-".join(p for p in s.split("-") if p) or "plot"

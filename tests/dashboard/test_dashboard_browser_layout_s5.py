@@ -1,0 +1,214 @@
+"""Issue #16, defect 8 (layout), measured in headless Debian chromium from the DOM and from
+BokehJS's views at 1280 px and 1920 px wide viewports: the assembly summary fits its column, the
+*Add deviation* button sits in the control column, the toggles are labelled and their selected
+button is filled, the sweep plots are wide enough and their x-tick labels apart, legends clear of
+the data, the speed boxes and the mode slider usable with limits from the model. Then the Bokeh
+toolbar *save* driven like a user (hover, click) with canvas and SVG drawing.
+
+Uses the server of ``test_dashboard_browser``; the sweep plots are drawn with the *Plot drawing:
+svg* switch so that tick labels are SVG ``<text>`` elements with bounding boxes."""
+
+from __future__ import annotations
+
+import re
+import time
+
+import pytest
+
+from .test_dashboard_browser import _clean, _glyph_points, _run_sweep, _tab, open_logged_page, server  # noqa: F401
+from .test_dashboard_browser_issue16 import browser  # noqa: F401
+
+pytestmark = [pytest.mark.timeout(900), pytest.mark.browser, pytest.mark.slow]
+
+#: narrowest plot frame (data area) of a sweep plot [px]; main's side-by-side plots had 41 px at 1280
+MIN_FRAME = 250
+#: narrowest sweep plot (frame, axes, legend, toolbar) [px] = layout.MIN_PLOT_WIDTH
+MIN_PLOT = 440
+#: narrowest speed box [px] and mode slider [px]
+MIN_BOX, MIN_SLIDER = 120, 300
+SWEEP_PLOTS = ("SF(DTE)", "SF(te_total)", "Dynamic factor", "DTE at", "DTE spectrum", "Waterfall")
+
+#: boxes (page px) of every element of a CSS class, searched through shadow roots
+_BOXES = """(css) => { const out = []; const find = (n) => { if (n.shadowRoot) find(n.shadowRoot);
+  for (const c of n.children || []) { if (c.classList && c.classList.contains(css)) out.push(c); find(c); } };
+  find(document.body); return out.map((e) => { const r = e.getBoundingClientRect();
+  return {x0: r.left, y0: r.top, x1: r.right, y1: r.bottom, sw: e.scrollWidth, cw: e.clientWidth}; }); }"""
+
+#: per Bokeh plot view: title, frame and legend boxes (page px), data points on screen, SVG texts
+_PLOTS = """() => { const out = []; const seen = new Set();
+  const texts = (n, acc) => { if (n.shadowRoot) texts(n.shadowRoot, acc);
+    for (const c of n.children || []) { if (c.tagName && c.tagName.toLowerCase() === 'text') {
+      const r = c.getBoundingClientRect(); acc.push({t: c.textContent, x0: r.left, y0: r.top, x1: r.right, y1: r.bottom}); }
+      texts(c, acc); } return acc; };
+  const walk = (v) => { if (!v || seen.has(v)) return; seen.add(v);
+    if (v.frame && v.model && v.renderer_views) {
+      const r = v.el.getBoundingClientRect(); const f = v.frame.bbox; const ox = r.left, oy = r.top;
+      const legends = [], points = [];
+      for (const rv of v.renderer_views.values()) {
+        const name = rv.model.type || rv.model.constructor.name;
+        if (name === "Legend" && rv.model.visible && rv.model.items.length && rv.bbox)
+          legends.push([rv.bbox.x0 + ox, rv.bbox.y0 + oy, rv.bbox.x1 + ox, rv.bbox.y1 + oy]);
+        const g = rv.glyph; if (!g || !rv.model.visible) continue;
+        const sx = g.sx || g.sx1, sy = g.sy || g.sy1;
+        if (sx && sy) for (let i = 0; i < Math.min(sx.length, sy.length); i++)
+          if (isFinite(sx[i]) && isFinite(sy[i])) points.push([sx[i] + ox, sy[i] + oy]);
+      }
+      out.push({title: v.model.title ? v.model.title.text : "", backend: v.model.output_backend,
+                plot: [r.left, r.top, r.right, r.bottom], frame: [f.x0 + ox, f.y0 + oy, f.x1 + ox, f.y1 + oy],
+                legends, points, texts: texts(v.el, [])});
+    }
+    for (const c of v.child_views || []) walk(c);
+    if (typeof v.children === "function") for (const c of v.children()) walk(c);
+  };
+  for (const v of Object.values(window.Bokeh.index)) walk(v);
+  return out; }"""
+
+_STYLE = """(e) => { const s = getComputedStyle(e); const r = e.getBoundingClientRect();
+  return {bg: s.backgroundColor, color: s.color, text: e.textContent.trim(), active: e.classList.contains('bk-active'),
+          x0: r.left, y0: r.top, x1: r.right, y1: r.bottom}; }"""
+
+
+def _inside(inner: dict, outer: dict, tol: float = 1.0) -> bool:
+    return (inner["x0"] >= outer["x0"] - tol and inner["x1"] <= outer["x1"] + tol
+            and inner["y0"] >= outer["y0"] - tol and inner["y1"] <= outer["y1"] + tol)
+
+
+def _wait(cond, seconds: float, what: str):
+    deadline = time.monotonic() + seconds
+    while True:
+        v = cond()
+        if v:
+            return v
+        assert time.monotonic() < deadline, what
+        time.sleep(0.25)
+
+
+@pytest.fixture(scope="module", params=[1280, 1920], ids=["1280px", "1920px"])
+def pg(request, browser, server):  # noqa: F811
+    p = open_logged_page(browser, server, {"width": request.param, "height": 1000}, 120_000)
+    p.width = request.param
+    yield p
+    p.close()
+
+
+def test_assembly_summary_fits_its_column(pg):
+    _tab(pg, "Model")
+    box = _wait(lambda: pg.evaluate(_BOXES, "gf-summary"), 60, "no assembly summary")[0]
+    col = pg.evaluate(_BOXES, "gf-overview")[0]
+    # main at 1280 px: scrollWidth 768 > clientWidth 432 (the lines ran off the right edge)
+    assert box["sw"] <= box["cw"] + 1, box
+    assert box["x1"] <= min(col["x1"], pg.width) + 1, (box, col)
+
+
+def test_add_button_inside_the_control_column(pg):
+    _tab(pg, "Sweep")
+    ctl = _wait(lambda: pg.evaluate(_BOXES, "gf-controls"), 60, "no control column")[0]
+    add = pg.evaluate(_BOXES, "gf-dev-add")[0]
+    assert _inside(add, ctl), (add, ctl)
+    assert add["x1"] - add["x0"] > 50, add
+
+
+@pytest.mark.parametrize("css,label,tab", [("gf-solver", "Solver", "Sweep"),
+                                           ("gf-linearisation", "Mesh linearisation (ISM)", "Sweep"),
+                                           ("gf-speed-unit", "Speed unit", None),
+                                           ("gf-backend", "Plot drawing", None)])
+def test_toggles_labelled_and_selected_filled(pg, css, label, tab):
+    if tab:
+        _tab(pg, tab)
+    buttons = pg.locator(f".{css} .bk-btn")
+    buttons.first.wait_for(timeout=60_000)
+    styles = [buttons.nth(i).evaluate(_STYLE) for i in range(buttons.count())]
+    assert len(styles) >= 2 and all(s["text"] for s in styles), styles
+    active = [s for s in styles if s["active"]]
+    others = [s for s in styles if not s["active"]]
+    assert len(active) == 1, styles
+    assert all(o["bg"] != active[0]["bg"] and o["color"] != active[0]["color"] for o in others), styles
+    # a visible label right above the group, overlapping it horizontally
+    lab = pg.get_by_text(label, exact=False).first.bounding_box()
+    top = min(s["y0"] for s in styles)
+    assert lab and 0 <= top - (lab["y"] + lab["height"]) <= 40, (lab, top)
+    assert lab["x"] < max(s["x1"] for s in styles) and lab["x"] + lab["width"] > min(s["x0"] for s in styles)
+
+
+def _sweep_plots(pg) -> list[dict]:
+    return [p for p in pg.evaluate(_PLOTS) if any(p["title"].startswith(t) for t in SWEEP_PLOTS)]
+
+
+@pytest.fixture(scope="module")
+def swept(pg):
+    """The Sweep tab after a 6-speed sweep drawn with SVG layers."""
+    _tab(pg, "Sweep")
+    pg.locator(".gf-backend .bk-btn", has_text="svg").click()
+    _run_sweep(pg, 6, 300_000)
+    _wait(lambda: _glyph_points(pg, "sf_te") == 6, 60, "SF(TE) curve not in the browser")
+
+    def ready():
+        ps = _sweep_plots(pg)
+        ok = len({p["title"].split(" ")[0] for p in ps}) >= 5 and all(
+            p["backend"] == "svg" and p["texts"] and p["frame"][2] > p["frame"][0] for p in ps)
+        return ps if ok else None
+
+    _wait(ready, 120, f"sweep plots not drawn as SVG: {[(p['title'], p['backend']) for p in _sweep_plots(pg)]}")
+    pg.wait_for_timeout(1500)  # last re-layout
+    return pg
+
+
+def _x_ticks(p: dict) -> list[dict]:
+    """The numeric SVG texts in the band just below the plot frame (the x-axis tick labels)."""
+    y = p["frame"][3]
+    ticks = {(t["t"], round(t["x0"], 1), round(t["y0"], 1)): t for t in p["texts"]  # one per drawn box
+             if re.fullmatch(r"[−\-]?[\d.,]+(e[+\-]?\d+)?", t["t"].strip())
+             and y - 2 <= t["y0"] <= y + 30 and t["x1"] > t["x0"]}
+    return sorted(ticks.values(), key=lambda t: t["x0"])
+
+
+def test_sweep_plots_wide_with_x_ticks_apart(swept):
+    plots = _sweep_plots(swept)
+    assert len(plots) >= 6, [p["title"] for p in plots]
+    for p in plots:
+        width, frame = p["plot"][2] - p["plot"][0], p["frame"][2] - p["frame"][0]
+        assert width >= MIN_PLOT - 25 and frame >= MIN_FRAME, (p["title"], width, frame)
+        assert p["plot"][2] <= swept.width + 1, (p["title"], p["plot"])  # nothing off the right edge
+        ticks = _x_ticks(p)
+        assert len(ticks) >= 3, (p["title"], [t["t"] for t in ticks])
+        for a, b in zip(ticks, ticks[1:]):
+            assert b["x0"] - a["x1"] >= 2, (p["title"], a, b)  # main at 1280 px: "200400600…" overlapped
+
+
+def test_legends_clear_of_the_data(swept):
+    checked = 0
+    for p in _sweep_plots(swept):
+        f = p["frame"]
+        for lg in p["legends"]:
+            outside = lg[0] >= f[2] - 1 or lg[2] <= f[0] + 1 or lg[1] >= f[3] - 1 or lg[3] <= f[1] + 1
+            covered = [q for q in p["points"] if lg[0] <= q[0] <= lg[2] and lg[1] <= q[1] <= lg[3]]
+            assert outside or not covered, (p["title"], lg, f, covered[:3])
+            checked += 1
+        if p["points"]:  # the peak (smallest screen y) lies inside the frame, under no legend
+            peak = min(p["points"], key=lambda q: q[1])
+            assert f[0] - 1 <= peak[0] <= f[2] + 1 and f[1] - 1 <= peak[1] <= f[3] + 1, (p["title"], peak, f)
+            assert not any(lg[0] <= peak[0] <= lg[2] and lg[1] <= peak[1] <= lg[3] for lg in p["legends"])
+    assert checked >= 5
+
+
+def test_speed_boxes_and_mode_slider_usable(pg):
+    from gearframe.model import catalog_path, load
+
+    spec = load(catalog_path("single_stage_spur")).spec
+    _tab(pg, "Sweep")
+    for css, want in (("gf-speed-start", spec.operation.speed.start), ("gf-speed-stop", spec.operation.speed.stop)):
+        box = pg.locator(f".{css} input")
+        box.wait_for(timeout=60_000)
+        bb = box.bounding_box()
+        assert bb["width"] >= MIN_BOX, (css, bb)
+        assert float(box.input_value()) == pytest.approx(want, rel=1e-9), css
+    _tab(pg, "Modal")
+    heading = pg.get_by_text(re.compile(r"\d+ modes of the time-averaged system")).first
+    heading.wait_for(timeout=60_000)
+    n = int(re.match(r"\s*(\d+)", heading.text_content()).group(1))
+    slider = pg.evaluate("""() => { for (const d of window.Bokeh.documents) for (const m of d.all_models)
+        if ((m.type || m.constructor.name) === "Slider" && m.title === "Mode shape of mode") return [m.start, m.end];
+        return null; }""")
+    assert slider == [0, n - 1], (slider, n)
+    bb = pg.evaluate(_BOXES, "gf-mode-slider")[0]
+    assert bb["x1"] - bb["x0"] >= MIN_SLIDER, bb
