@@ -34,10 +34,12 @@ _BOXES = """(css) => { const out = []; const find = (n) => { if (n.shadowRoot) f
   find(document.body); return out.map((e) => { const r = e.getBoundingClientRect();
   return {x0: r.left, y0: r.top, x1: r.right, y1: r.bottom, sw: e.scrollWidth, cw: e.clientWidth}; }); }"""
 
-#: per Bokeh plot view: title, frame and legend boxes (page px), data points on screen, SVG texts
+#: per Bokeh plot view: title, plot and frame boxes (page px), legend labels, data points on screen, and
+#: its texts: SVG ``<text>`` and leaf HTML elements (BokehJS draws some annotations as HTML)
 _PLOTS = """() => { const out = []; const seen = new Set();
   const texts = (n, acc) => { if (n.shadowRoot) texts(n.shadowRoot, acc);
-    for (const c of n.children || []) { if (c.tagName && c.tagName.toLowerCase() === 'text') {
+    for (const c of n.children || []) { const tag = c.tagName ? c.tagName.toLowerCase() : '';
+      if (tag === 'text' || (tag !== 'style' && tag !== 'script' && !c.children.length && c.textContent.trim())) {
       const r = c.getBoundingClientRect(); acc.push({t: c.textContent, x0: r.left, y0: r.top, x1: r.right, y1: r.bottom}); }
       texts(c, acc); } return acc; };
   const walk = (v) => { if (!v || seen.has(v)) return; seen.add(v);
@@ -46,8 +48,8 @@ _PLOTS = """() => { const out = []; const seen = new Set();
       const legends = [], points = [];
       for (const rv of v.renderer_views.values()) {
         const name = rv.model.type || rv.model.constructor.name;
-        if (name === "Legend" && rv.model.visible && rv.model.items.length && rv.bbox)
-          legends.push([rv.bbox.x0 + ox, rv.bbox.y0 + oy, rv.bbox.x1 + ox, rv.bbox.y1 + oy]);
+        if (name === "Legend" && rv.model.visible) for (const it of rv.model.items) {
+          const l = it.label; legends.push(typeof l === "string" ? l : (l && (l.value !== undefined ? l.value : l.field))); }
         const g = rv.glyph; if (!g || !rv.model.visible) continue;
         const sx = g.sx || g.sx1, sy = g.sy || g.sy1;
         if (sx && sy) for (let i = 0; i < Math.min(sx.length, sy.length); i++)
@@ -175,19 +177,34 @@ def test_sweep_plots_wide_with_x_ticks_apart(swept):
             assert b["x0"] - a["x1"] >= 2, (p["title"], a, b)  # main at 1280 px: "200400600…" overlapped
 
 
+#: a legend entry's glyph sits left of its label text [px]
+_GLYPH = 30
+
+
+def _legend_boxes(p: dict) -> list[list[float]]:
+    """Boxes of the drawn legend entries: each label's SVG text widened by its glyph on the left
+    (BokehJS's own legend bbox is not where a side-panel legend of a ``bokeh.plotting`` figure
+    is drawn, hence measured on the drawing)."""
+    boxes = {(round(t["x0"], 1), round(t["y0"], 1)): [t["x0"] - _GLYPH, t["y0"], t["x1"], t["y1"]]
+             for t in p["texts"] if t["t"] in p["legends"]}
+    return list(boxes.values())
+
+
 def test_legends_clear_of_the_data(swept):
     checked = 0
     for p in _sweep_plots(swept):
         f = p["frame"]
-        for lg in p["legends"]:
+        boxes = _legend_boxes(p)
+        assert len(boxes) >= len(set(p["legends"])), (p["title"], p["legends"])
+        peak = min(p["points"], key=lambda q: q[1]) if p["points"] else None  # smallest screen y
+        for lg in boxes:
             outside = lg[0] >= f[2] - 1 or lg[2] <= f[0] + 1 or lg[1] >= f[3] - 1 or lg[3] <= f[1] + 1
             covered = [q for q in p["points"] if lg[0] <= q[0] <= lg[2] and lg[1] <= q[1] <= lg[3]]
             assert outside or not covered, (p["title"], lg, f, covered[:3])
+            assert peak is None or not (lg[0] <= peak[0] <= lg[2] and lg[1] <= peak[1] <= lg[3]), (p["title"], peak)
             checked += 1
-        if p["points"]:  # the peak (smallest screen y) lies inside the frame, under no legend
-            peak = min(p["points"], key=lambda q: q[1])
+        if peak is not None:  # the peak is drawn inside the frame
             assert f[0] - 1 <= peak[0] <= f[2] + 1 and f[1] - 1 <= peak[1] <= f[3] + 1, (p["title"], peak, f)
-            assert not any(lg[0] <= peak[0] <= lg[2] and lg[1] <= peak[1] <= lg[3] for lg in p["legends"])
     assert checked >= 5
 
 
@@ -212,3 +229,46 @@ def test_speed_boxes_and_mode_slider_usable(pg):
     assert slider == [0, n - 1], (slider, n)
     bb = pg.evaluate(_BOXES, "gf-mode-slider")[0]
     assert bb["x1"] - bb["x0"] >= MIN_SLIDER, bb
+
+
+# ---------------------------------------------------------------- the toolbar's save, driven like a user
+
+def _save_from_toolbar(pg, css: str) -> tuple[bytes, str]:
+    """Hover the plot (Bokeh shows an auto-hidden toolbar on hover), click its save tool, return the
+    downloaded file. The tool has a file name (``svgexport.name_save_files``): without one BokehJS
+    asks ``prompt()``, which headless chromium dismisses, and nothing is saved."""
+    plot = pg.locator(f".{css} .bk-Figure, .{css} .bk-Canvas").first
+    plot.hover()
+    save = pg.locator(f".{css} .bk-tool-icon-save").first
+    save.wait_for(state="visible", timeout=30_000)
+    with pg.expect_download(timeout=60_000) as dl:
+        save.click()
+    return open(dl.value.path(), "rb").read(), dl.value.suggested_filename
+
+
+def test_toolbar_save_writes_an_svg_of_the_plot(swept):
+    from gearframe.results.model_plots import _color
+
+    data, name = _save_from_toolbar(swept, "gf-sfte")
+    text = data.decode("utf-8")
+    assert name == "gearframe-sf-dte-against-speed.svg" and text.lstrip().startswith("<svg"), (name, text[:80])
+    assert "SF(DTE) against speed" in text
+    # the SF(TE) curve of the 6 computed speeds: one path in the first mesh's colour with 6 vertices
+    colour = _color(0).lower()
+    paths = re.findall(r"<path[^>]*>", text)
+    vertices = [len(re.findall(r"[ML]\s*[-\d.]+[ ,][-\d.]+", re.search(r'd="([^"]*)"', p).group(1)))
+                for p in paths if colour in p.lower() and 'd="' in p]
+    assert 6 in vertices, (colour, vertices[:20])
+
+
+def test_toolbar_save_writes_a_png_with_canvas_drawing(swept):
+    swept.locator(".gf-backend .bk-btn", has_text="canvas").click()
+    _wait(lambda: swept.locator(".gf-sfte canvas").count() > 0, 120, "not back to canvas")
+    swept.wait_for_timeout(1500)
+    data, name = _save_from_toolbar(swept, "gf-sfte")
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and name.endswith(".png"), (data[:8], name)
+    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")  # IHDR
+    box = next(p for p in swept.evaluate(_PLOTS) if p["title"].startswith("SF(DTE)"))["plot"]
+    assert abs(width - (box[2] - box[0])) <= 2 and abs(height - (box[3] - box[1])) <= 2, (width, height, box)
+    assert len(data) > 5_000
+    _clean(swept)
