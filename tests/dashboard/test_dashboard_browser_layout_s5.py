@@ -15,7 +15,15 @@ import time
 
 import pytest
 
-from .test_dashboard_browser import _clean, _glyph_points, _run_sweep, _tab, open_logged_page, server  # noqa: F401
+from .test_dashboard_browser import (  # noqa: F401
+    _clean,
+    _glyph_points,
+    _run_sweep,
+    _tab,
+    open_logged_page,
+    server,
+    shots,
+)
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
 
 pytestmark = [pytest.mark.timeout(900), pytest.mark.browser, pytest.mark.slow]
@@ -151,7 +159,16 @@ def swept(pg):
         return ps if ok else None
 
     _wait(ready, 120, f"sweep plots not drawn as SVG: {[(p['title'], p['backend']) for p in _sweep_plots(pg)]}")
-    pg.wait_for_timeout(1500)  # last re-layout
+    # a loaded machine may still re-lay out (once seen: a first frame of 199 px, 286 px later):
+    # measure when the frames have not changed for 2 s (at most 30 s)
+    frames = lambda: [tuple(round(v) for v in p["frame"]) for p in _sweep_plots(pg)]  # noqa: E731
+    last, deadline = frames(), time.monotonic() + 30
+    while time.monotonic() < deadline:
+        pg.wait_for_timeout(2000)
+        now = frames()
+        if now == last:
+            break
+        last = now
     return pg
 
 
@@ -164,7 +181,8 @@ def _x_ticks(p: dict) -> list[dict]:
     return sorted(ticks.values(), key=lambda t: t["x0"])
 
 
-def test_sweep_plots_wide_with_x_ticks_apart(swept):
+def test_sweep_plots_wide_with_x_ticks_apart(swept, shots):  # noqa: F811
+    swept.screenshot(path=str(shots / f"dashboard-sweep-{swept.width}.png"))
     plots = _sweep_plots(swept)
     assert len(plots) >= 6, [p["title"] for p in plots]
     for p in plots:
@@ -237,6 +255,7 @@ def _save_from_toolbar(pg, css: str) -> tuple[bytes, str]:
     """Hover the plot (Bokeh shows an auto-hidden toolbar on hover), click its save tool, return the
     downloaded file. The tool has a file name (``svgexport.name_save_files``): without one BokehJS
     asks ``prompt()``, which headless chromium dismisses, and nothing is saved."""
+    _tab(pg, "Sweep")
     plot = pg.locator(f".{css} .bk-Figure, .{css} .bk-Canvas").first
     plot.hover()
     save = pg.locator(f".{css} .bk-tool-icon-save").first
@@ -262,6 +281,7 @@ def test_toolbar_save_writes_an_svg_of_the_plot(swept):
 
 
 def test_toolbar_save_writes_a_png_with_canvas_drawing(swept):
+    _tab(swept, "Sweep")
     swept.locator(".gf-backend .bk-btn", has_text="canvas").click()
     _wait(lambda: swept.locator(".gf-sfte canvas").count() > 0, 120, "not back to canvas")
     swept.wait_for_timeout(1500)
