@@ -35,16 +35,29 @@ ROOT = Path(__file__).resolve().parents[1]
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--disable-sync", "--no-first-run"]
 
-#: JS: watch the document; record the tap and the first spectrum title change after it
+#: JS: watch the document; record the tap, the first spectrum title change after it, the document's
+#: change events (model type . attribute) and the layouts of the Bokeh plots until the frame is painted
 HOOK = """() => {
   const doc = window.Bokeh.documents[0];
-  const t = window.__gf = {click: null, patch: null, paint: null, events: 0};
+  const t = window.__gf = {click: null, patch: null, paint: null, events: 0, layouts: 0, relayouts: 0, kinds: []};
   document.addEventListener("pointerup", () => { t.click = performance.now(); t.patch = t.paint = null;
-                                                  t.events = 0; }, true);
+                                                  t.events = 0; t.layouts = t.relayouts = 0; t.kinds = []; }, true);
+  for (const v of window.Bokeh.index.query((v) => typeof v.compute_layout === "function" && v.frame != null)) {
+    const own = v.compute_layout;
+    v.compute_layout = function (...a) { if (t.click !== null) { t.layouts += 1; t.kinds.push("layout " + (v.model.title ? String(v.model.title.text).slice(0, 12) : "?")); }
+                                         return own.apply(this, a); };
+  }
+  for (const v of window.Bokeh.index.query((v) => typeof v.invalidate_layout === "function" && v.frame == null)) {
+    const own = v.invalidate_layout;  // a layout of the page (panes, rows, columns) from a view of it
+    v.invalidate_layout = function (...a) { if (t.click !== null) { t.relayouts += 1;
+                                            t.kinds.push("page layout from " + v.model.type); }
+                                            return own.apply(this, a); };
+  }
   doc.on_change((ev) => {
     if (t.click === null) return;
     t.events += 1;
     const m = ev.model;
+    t.kinds.push(m ? m.type + "." + (ev.attr === "inner_width" && m.title ? "inner_width (" + String(m.title.text).slice(0, 12) + ")" : ev.attr || ev.constructor.name) : "message " + (ev.msg_type || Object.keys(ev).join("/")));
     if (t.patch === null && m && (m.type === "Title" || m.constructor.name === "Title")
         && String(m.text).startsWith("DTE spectrum at")) {
       t.patch = performance.now();
@@ -117,11 +130,11 @@ def tap_phases(pg, n: int) -> list[dict[str, float]]:
         except Exception:  # the same speed again (no title change) or lost: not counted
             continue
         wall = time.perf_counter() - t0
+        pg.wait_for_timeout(400)  # layouts and changes sent back after the frame are counted too
         t = pg.evaluate("() => window.__gf")
         out.append({"wall": wall, "round_trip": (t["patch"] - t["click"]) / 1e3,
                     "render": (t["paint"] - t["patch"]) / 1e3, "total": (t["paint"] - t["click"]) / 1e3,
-                    "events": t["events"]})
-        pg.wait_for_timeout(400)
+                    "events": t["events"], "layouts": t["layouts"], "relayouts": t["relayouts"], "kinds": sorted(set(t["kinds"]))})
     return out
 
 
@@ -184,7 +197,10 @@ def main() -> None:
             print(f"{name}, {case} ({len(r)} taps): click to painted median {m['total']:.3f} s (max "
                   f"{max(x['total'] for x in r):.3f}) = round trip {m['round_trip']:.3f} s + browser render "
                   f"{m['render']:.3f} s; Playwright wall {m['wall']:.3f} s; document events per tap "
-                  f"{statistics.median(x['events'] for x in r):.0f}")
+                  f"{statistics.median(x['events'] for x in r):.0f}, plot layouts per tap "
+                  f"{statistics.median(x['layouts'] for x in r):.0f} (max {max(x['layouts'] for x in r)}), page layouts per tap "
+                  f"{statistics.median(x['relayouts'] for x in r):.0f} (max {max(x['relayouts'] for x in r)})")
+            print(f"  changes: {', '.join(sorted({k for x in r for k in x['kinds']}))}")
     if "before" in res:
         for case in res["now"]:
             if res["before"].get(case) and res["now"][case]:

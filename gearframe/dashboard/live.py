@@ -47,6 +47,11 @@ def _figure(title: str, xlabel: str, ylabel: str, **kw: Any) -> Any:
     fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, tools=_TOOLS, sizing_mode="stretch_width",
                  height=300, min_height=280, **kw)
     fig.add_layout(Legend(items=[], click_policy="hide"), "right")
+    # y tick labels along the axis: the axis' width is then the labels' line height, the same for
+    # every range, so a tap's new y range re-draws the plot without re-laying it out (with horizontal
+    # labels "0.5" → "12.5" widens the axis: BokehJS re-computes the plot's layout and sends its
+    # new inner_width back to the server)
+    fig.yaxis.major_label_orientation = "vertical"
     return fig
 
 

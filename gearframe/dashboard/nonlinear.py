@@ -4,8 +4,10 @@
 the speeds of the sweep overlay, ``gf.run(model, speeds, solver, direction="up")`` and
 ``direction="down"`` in the server's shared process pool (:func:`.pool.shared_pool`, off
 the event loop), and draws them with :func:`gearframe.results.branch_hv.branch_plot`.
-It holds a reference to the explorer (the edited model, modes, damping, speed unit)
-and no widget; :meth:`BranchState.view` lays out the tab.
+It holds a reference to the explorer (the edited model, speed unit) and no widget;
+:meth:`BranchState.view` lays out the tab. The branch is computed with the model file's
+``[solver] modes`` and ``[damping]`` unless the tab's own Modes / Damping boxes are filled in
+(issue 16 session 5; the Sweep tab's boxes do not apply here).
 """
 
 from __future__ import annotations
@@ -61,11 +63,11 @@ def branch_job(model: Any, start: float, stop: float, n_sweep: int, solver: str,
         if n_sweep > 0:
             lo, hi = sorted((start, stop))
             speeds = np.linspace(lo, hi, int(n_sweep))
-            for d in ("up", "down"):
+            for d in ("up", "down"):  # gf.run records attrs["direction"] (the solver's info)
                 out[d] = run(model, speeds, solver=solver, direction=d, **opts)
-                out[d].attrs["direction"] = d
     out["branch"].attrs["elapsed_s"] = round(t1 - t0, 3)  # the worker's wall times (server log, status)
     out["branch"].attrs["sweeps_elapsed_s"] = round(time.perf_counter() - t1, 3)
+    out["branch"].attrs["tab_options"] = repr(dict(sorted(opts.items())))  # {}: all the model file's
     return out
 
 
@@ -75,6 +77,10 @@ class BranchState(param.Parameterized):
     solver = param.Selector(default=None, objects=[], doc="solver with continuation (hbm)")
     start = param.Number(default=None, allow_None=True, doc="branch start speed [rad/s]")
     stop = param.Number(default=None, allow_None=True, doc="branch end speed [rad/s]")
+    modes = param.Integer(default=None, allow_None=True, bounds=(1, 300),
+                          doc="retained modes of the branch (None: the model file's [solver] modes)")
+    damping = param.Number(default=None, allow_None=True, bounds=(0.0, 0.99),
+                           doc="modal damping factor of the branch (None: the model file's [damping] modal)")
     n_sweep = param.Integer(default=8, doc=f"speeds of the gf.run run-up/run-down overlay (0: none; ≤ {MAX_SPEEDS})")
     mesh = param.Selector(default=None, objects=[], allow_None=True, doc="mesh whose SF(TE) is drawn")
     branch = param.Parameter(default=None, precedence=-1, doc="gf.continuation dataset")
@@ -90,6 +96,7 @@ class BranchState(param.Parameterized):
         self.param.solver.objects = names
         self.solver = names[0] if names else None
         self._future: Any = None
+        self._ran_with = ""  # options_text() of the branch being computed
         explorer.param.watch(lambda _e: self.reset(), "model")
         self.reset()
 
@@ -106,6 +113,7 @@ class BranchState(param.Parameterized):
         with param.parameterized.batch_call_watchers(self):
             if not same:
                 self.mesh = meshes[0] if meshes else None
+                self.modes = self.damping = None  # a new model: its own file's options
                 if m is not None and m.spec.meshes:
                     sp = m.spec.operation.speed
                     self.start, self.stop = float(sp.start), float(sp.stop)
@@ -128,6 +136,10 @@ class BranchState(param.Parameterized):
                     f"(start > stop is a run-down), got {a:g} … {b:g} rad/s")
         if n is None or not 0 <= int(n) <= MAX_SPEEDS:
             return f"Sweep overlay: the number of speeds must be 0 … {MAX_SPEEDS}, got {n}"
+        if self.modes is not None and not 1 <= int(self.modes) <= 300:
+            return f"Modes: 1 … 300 (empty: the model file's), got {self.modes}"
+        if self.damping is not None and not (np.isfinite(self.damping) and 0 <= self.damping < 1):
+            return f"Damping: a fraction of critical damping in [0, 1) (empty: the model file's), got {self.damping}"
         return ""
 
     def _torque(self) -> float | None:
@@ -147,8 +159,26 @@ class BranchState(param.Parameterized):
         return ok
 
     def options(self) -> dict[str, Any]:
-        e = self.explorer
-        return {"modes": int(e.modes), "damping": float(e.damping)}
+        """The build keywords of ``gf.continuation`` / ``gf.run`` set in this tab; those left empty are
+        the model file's (``[solver] modes``, ``[damping] modal``)."""
+        out: dict[str, Any] = {}
+        if self.modes is not None:
+            out["modes"] = int(self.modes)
+        if self.damping is not None:
+            out["damping"] = float(self.damping)
+        return out
+
+    def options_text(self, model: Any = None) -> str:
+        """'40 modes (model file), damping 0.1 (model file)': the options of the branch and where they
+        come from (``model``: the model run, default the explorer's)."""
+        m = self.explorer.model if model is None else model
+        if m is None:
+            return ""
+        modal = m.spec.damping.modal
+        file_damping = f"{modal:g}" if isinstance(modal, (int, float)) else f"{len(modal)} modal factors"
+        modes = f"{self.modes} modes (this tab)" if self.modes is not None else f"{m.spec.solver.modes} modes (model file)"
+        damping = f"damping {self.damping:g} (this tab)" if self.damping is not None else f"damping {file_damping} (model file)"
+        return f"{modes}, {damping}"
 
     def run(self, blocking: bool = False) -> dict[str, Any] | None:
         """Compute the branch (and sweeps) in the shared pool; ``blocking`` (tests, notebooks) waits."""
@@ -166,9 +196,10 @@ class BranchState(param.Parameterized):
         from .pool import shared_pool
 
         args = (model, float(self.start), float(self.stop), int(self.n_sweep), self.solver, self.options())
+        self._ran_with = self.options_text(model)
         self.param.update(running=True, status=f"following the branch {self.start:g} → {self.stop:g} rad/s "
                                                f"at {self._torque():g} N·m with {self.solver}, "
-                                               f"{args[-1]['modes']} modes (continuation in the server's pool)…")
+                                               f"{self.options_text(model)} (continuation in the server's pool)…")
         t0 = time.perf_counter()
         LOG.info("branch %g -> %g rad/s, %d overlay speeds, %s %s: submitted", *args[1:])
         fut = shared_pool().submit(branch_job, *args)
@@ -209,7 +240,7 @@ class BranchState(param.Parameterized):
             self.running = False
             self.status = (f"done: {br.sizes['point']} points, {int((~br.stable.values).sum())} unstable, "
                            f"{br.attrs.get('status', '')}; folds at {fmt(folds)}; period doublings at {fmt(pds)}"
-                           f" (continuation {br.attrs.get('elapsed_s', 0.0):.0f} s, run-up/run-down "
+                           f"; {self._ran_with} (continuation {br.attrs.get('elapsed_s', 0.0):.0f} s, run-up/run-down "
                            f"{br.attrs.get('sweeps_elapsed_s', 0.0):.0f} s)")
 
     def plot(self) -> Any:
@@ -222,6 +253,35 @@ class BranchState(param.Parameterized):
         mesh = self.mesh if self.mesh is not None else 0
         return branch_plot(self.branch, "sf_te", mesh, sweeps=sweeps, speed_unit=self.explorer.speed_unit,
                            label=f"SF(TE) {mesh}")
+
+    def _option_inputs(self) -> list[Any]:
+        """The tab's Modes and Damping boxes: empty = the model file's value (shown as placeholder)."""
+        import panel as pn
+
+        from .layout import named
+
+        def hints() -> tuple[str, str]:
+            m = self.explorer.model
+            if m is None:
+                return "", ""
+            modal = m.spec.damping.modal
+            return (f"{m.spec.solver.modes} (model file)",
+                    f"{modal:g} (model file)" if isinstance(modal, (int, float)) else "model file")
+
+        mh, dh = hints()
+        modes = named(pn.widgets.IntInput, "Modes of the branch (empty: the model file's)", value=self.modes,
+                      placeholder=mh, start=1, end=300, css_classes=["gf-br-modes"])
+        damping = named(pn.widgets.FloatInput, "Modal damping (empty: the model file's)", value=self.damping,
+                        placeholder=dh, start=0.0, end=0.99, step=0.01, css_classes=["gf-br-damping"])
+        modes.param.watch(lambda e: setattr(self, "modes", e.new), "value")
+        damping.param.watch(lambda e: setattr(self, "damping", e.new), "value")
+
+        def follow(_e: Any = None) -> None:  # a new model: its file's values as hints, the boxes emptied
+            modes.placeholder, damping.placeholder = hints()
+            modes.value, damping.value = self.modes, self.damping
+
+        self.explorer.param.watch(follow, "model")
+        return [modes, damping]
 
     def view(self) -> Any:
         """The Nonlinear tab (widgets and the plot)."""
@@ -249,6 +309,7 @@ class BranchState(param.Parameterized):
             w.Select.from_param(self.param.solver, name="Solver (continuation)"), torque,
             pn.Row(w.FloatInput.from_param(self.param.start, name="Branch from [rad/s]", css_classes=["gf-br-a"]),
                    w.FloatInput.from_param(self.param.stop, name="to [rad/s]", css_classes=["gf-br-b"])),
+            *self._option_inputs(),
             w.IntInput.from_param(self.param.n_sweep, name="Speeds of the run-up / run-down overlay (0: none)",
                                  css_classes=["gf-br-n"]),
             w.Select.from_param(self.param.mesh, name="Mesh"), go,
@@ -257,7 +318,8 @@ class BranchState(param.Parameterized):
                              "(`gf.continuation`); Floquet stability: **solid stable, dashed unstable**, "
                              "○ fold, □ period doubling; ▲ / ▼ `gf.run` with that solver, run-up / run-down (they "
                              "differ where two stable orbits coexist); dotted grey: separated fraction of the "
-                             "period (right axis). Modes and damping are those of the Sweep tab."),
+                             "period (right axis). Modes and damping: the model file's `[solver] modes` and "
+                             "`[damping] modal` unless set here (the Sweep tab's do not apply)."),
             width=380)
         return pn.Row(controls, pn.panel(plot_pane, sizing_mode="stretch_width"), sizing_mode="stretch_width")
 

@@ -75,7 +75,7 @@ def test_served_branch_reaches_done(monkeypatch) -> None:
         doc = _served_document(IOLoop.current())
         with set_curdoc(doc):
             st.run()  # the button: on the loop, with the session's document current
-        assert st.running and st.status.startswith("following the branch 300 → 330 rad/s at 1500 N·m with hbm, 20 modes"), st.status
+        assert st.running and st.status.startswith("following the branch 300 → 330 rad/s at 1500 N·m with hbm, 40 modes (model file), damping 0.1 (model file)"), st.status
         t0 = time.monotonic()
         while st.running and time.monotonic() - t0 < 30:
             await asyncio.sleep(0.01)
