@@ -38,7 +38,8 @@ from ..results import postprocess as pp
 from ..results.model_plots import UM, _color
 from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
 
-__all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document"]
+__all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document",
+           "send_columns"]
 
 _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
@@ -53,6 +54,26 @@ def _figure(title: str, xlabel: str, ylabel: str, **kw: Any) -> Any:
     # new inner_width back to the server)
     fig.yaxis.major_label_orientation = "vertical"
     return fig
+
+
+def send_columns(src: ColumnDataSource, cols: Mapping[str, Any]) -> None:
+    """Set ``src``'s columns to ``cols``, sending the browser only those that changed: one
+    ``ColumnDataChanged`` naming them (the DTE's angles, the spectrum's orders stay where they are);
+    the whole ``data`` when a column is added, removed or changes length."""
+    old = src.data
+    if set(old) != set(cols) or any(len(old[k]) != len(v) for k, v in cols.items()):
+        src.data = dict(cols)
+        return
+    changed = {k: v for k, v in cols.items() if not _same(old[k], v)}
+    if changed:
+        src.data.update(changed)
+
+
+def _same(a: Any, b: Any) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape or a.dtype.kind != b.dtype.kind:
+        return False
+    return bool(np.array_equal(a, b)) if a.dtype.kind in "fiu" else a.tolist() == b.tolist()
 
 
 def spectrum_figure(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None, *,
@@ -86,8 +107,8 @@ def update_spectrum(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float,
     fig, sources = built
     s, lines = spectrum_lines(ds, speed, shaft_orders, 4, freq_unit)
     for line, src, labels in zip(lines, sources[::2], sources[1::2]):
-        src.data = {"spectrum_order": line["x"], "spectrum_amplitude": line["amp"]}
-        labels.data = {"x": line["lx"], "y": line["ly"], "text": line["text"]}
+        send_columns(src, {"spectrum_order": line["x"], "spectrum_amplitude": line["amp"]})
+        send_columns(labels, {"x": line["lx"], "y": line["ly"], "text": list(line["text"])})
     x = np.concatenate([line["x"] for line in lines])
     top = max(float(np.nanmax(line["amp"], initial=0.0)) for line in lines)
     pad = 0.03 * (float(x.max() - x.min()) or 1.0)
@@ -124,7 +145,7 @@ def update_dte(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float, speed
     lo, hi = np.inf, -np.inf
     for m, src in zip(ds.mesh.values, sources):
         y = one.dte.sel(mesh=m).values * UM
-        src.data = {"dte_angle": deg, "dte": y}
+        send_columns(src, {"dte_angle": deg, "dte": y})
         lo, hi = min(lo, float(np.nanmin(y))), max(hi, float(np.nanmax(y)))
     pad = 0.08 * ((hi - lo) or max(abs(hi), 1e-3))
     fig.y_range.update(start=lo - pad, end=hi + pad)

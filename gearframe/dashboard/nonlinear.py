@@ -77,9 +77,9 @@ class BranchState(param.Parameterized):
     solver = param.Selector(default=None, objects=[], doc="solver with continuation (hbm)")
     start = param.Number(default=None, allow_None=True, doc="branch start speed [rad/s]")
     stop = param.Number(default=None, allow_None=True, doc="branch end speed [rad/s]")
-    modes = param.Integer(default=None, allow_None=True, bounds=(1, 300),
+    modes = param.Integer(default=None, allow_None=True,  # checked by check(): a message, not an exception
                           doc="retained modes of the branch (None: the model file's [solver] modes)")
-    damping = param.Number(default=None, allow_None=True, bounds=(0.0, 0.99),
+    damping = param.Number(default=None, allow_None=True,
                            doc="modal damping factor of the branch (None: the model file's [damping] modal)")
     n_sweep = param.Integer(default=8, doc=f"speeds of the gf.run run-up/run-down overlay (0: none; ≤ {MAX_SPEEDS})")
     mesh = param.Selector(default=None, objects=[], allow_None=True, doc="mesh whose SF(TE) is drawn")
