@@ -1,16 +1,23 @@
 """Issue 16 (tap latency, session 4): one tap on SF(TE) in headless Debian chromium, in phases.
 
 Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 9] [--busy] [--before DIR]``.
-``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``)
-in the same run, one server after the other, and print the ratio.
+``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``
+or ``git worktree add --detach DIR b20819a``) in the same run, one server after the other (``--now-first``:
+this tree first), and print the ratio.
+
+Session 5 also counts, per tap, the Bokeh plot layouts (``PlotView.compute_layout``) and page layouts
+(``invalidate_layout`` of a pane, row or column) from the click until 0.4 s after the painted frame,
+and lists the kinds of document changes (model type . attribute) the tap caused.
 
 Serves the explorer (``panel serve dashboards/explorer.py``), runs an 8-speed sweep of
 single_stage_spur in one page, then taps the SF(TE) plot at different speeds. The page itself
 records, with ``performance.now()``:
 
 * ``click``: the pointer-up of the tap;
-* ``patch``: the server's change reaching the page's Bokeh document (the spectrum's title at the
-  new speed: it comes in the same message as the spectrum and DTE data);
+* ``patch``: the server's changes reaching the page's Bokeh document: the spectrum's and the DTE's
+  titles at the new speed and the three selected-speed lines moved (session 4 stopped at the
+  spectrum's title; before session 5 the server sent one message per change, the DTE and the lines
+  after that title);
 * ``paint``: the second animation frame after that (the canvases redrawn and the frame shown).
 
 So ``patch - click`` is the event's round trip (websocket, server work) and ``paint - patch``
@@ -35,13 +42,14 @@ ROOT = Path(__file__).resolve().parents[1]
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--disable-sync", "--no-first-run"]
 
-#: JS: watch the document; record the tap, the first spectrum title change after it, the document's
-#: change events (model type . attribute) and the layouts of the Bokeh plots until the frame is painted
+#: JS: watch the document; record the tap, the arrival of the last of its changes (both titles, the
+#: three lines), the document's change events (model type . attribute) and the layouts of the Bokeh plots until the frame is painted
 HOOK = """() => {
   const doc = window.Bokeh.documents[0];
   const t = window.__gf = {click: null, patch: null, paint: null, events: 0, layouts: 0, relayouts: 0, kinds: []};
   document.addEventListener("pointerup", () => { t.click = performance.now(); t.patch = t.paint = null;
-                                                  t.events = 0; t.layouts = t.relayouts = 0; t.kinds = []; }, true);
+                                                  t.events = 0; t.layouts = t.relayouts = 0; t.kinds = [];
+                                                  t.spectrum = t.dte = false; t.spans = 0; }, true);
   for (const v of window.Bokeh.index.query((v) => typeof v.compute_layout === "function" && v.frame != null)) {
     const own = v.compute_layout;
     v.compute_layout = function (...a) { if (t.click !== null) { t.layouts += 1; t.kinds.push("layout " + (v.model.title ? String(v.model.title.text).slice(0, 12) : "?")); }
@@ -58,8 +66,11 @@ HOOK = """() => {
     t.events += 1;
     const m = ev.model;
     t.kinds.push(m ? m.type + "." + (ev.attr === "inner_width" && m.title ? "inner_width (" + String(m.title.text).slice(0, 12) + ")" : ev.attr || ev.constructor.name) : "message " + (ev.msg_type || Object.keys(ev).join("/")));
-    if (t.patch === null && m && (m.type === "Title" || m.constructor.name === "Title")
-        && String(m.text).startsWith("DTE spectrum at")) {
+    const title = m && (m.type === "Title" || m.constructor.name === "Title") ? String(m.text) : "";
+    if (title.startsWith("DTE spectrum at")) t.spectrum = true;
+    if (title.startsWith("DTE at")) t.dte = true;
+    if (m && m.type === "Span" && ev.attr === "location") t.spans += 1;
+    if (t.patch === null && t.spectrum && t.dte && t.spans >= 3) {
       t.patch = performance.now();
       requestAnimationFrame(() => requestAnimationFrame(() => { t.paint = performance.now(); }));
     }
@@ -178,10 +189,13 @@ def main() -> None:
     ap.add_argument("--taps", type=int, default=9)
     ap.add_argument("--busy", action="store_true", help="a second session sweeps type A (160 speeds) meanwhile")
     ap.add_argument("--before", type=Path, default=None, help="an older source tree to serve in the same run")
+    ap.add_argument("--now-first", action="store_true", help="serve this tree before the --before one")
     a = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
     trees = ([("before", a.before.resolve())] if a.before else []) + [("now", ROOT)]
+    if a.now_first:  # the other order, to see the drift of the machine's load between the two
+        trees.reverse()
     res: dict[str, dict[str, list[dict[str, float]]]] = {}
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS, headless=True)

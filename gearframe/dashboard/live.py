@@ -24,7 +24,8 @@ The HoloViews functions of :mod:`.plots` stay what notebooks and the HTML export
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -165,6 +166,24 @@ def in_document(model: Any, fn: Callable[[], None]) -> None:
         doc.add_next_tick_callback(fn)
 
 
+@contextmanager
+def one_message(doc: Any) -> Iterator[None]:
+    """Hold the served ``doc``'s changes made in the body and send them in one PATCH-DOC message.
+
+    Bokeh's server session writes one message per document event (a tap: 12 messages, each its own
+    header/metadata/content frames, written one after the other: the browser applied and painted
+    them in two or three goes over ~100 ms); Panel's ``hold`` (with the document as Panel's current
+    one) combines the held events into one message per connection. Outside a served document:
+    nothing held."""
+    if doc is None or getattr(doc, "session_context", None) is None:
+        yield
+        return
+    from panel.io.state import set_curdoc
+
+    with set_curdoc(doc), pn.io.hold(doc):
+        yield
+
+
 class SpeedViews:
     """The spectrum and DTE panes and the selected-speed lines of one explorer (one session)."""
 
@@ -216,14 +235,16 @@ class SpeedViews:
 
         apply(spec[0], update)
 
-    def tapped(self, select: Callable[[float], Any], x: float | None) -> None:
+    def tapped(self, select: Callable[[float], Any], x: float | None, doc: Any = None) -> None:
         """A tap at ``x`` (plot units) on a speed plot: ``select(x)`` with the views changed at once
-        (a Bokeh event callback runs with the document locked: one patch goes out)."""
+        (a Bokeh event callback runs with the document locked) and, in the served ``doc``, all the
+        changes in one PATCH-DOC message (:func:`one_message`)."""
         if x is None or not np.isfinite(x):
             return
         self._locked = True
         try:
-            select(float(x))
+            with one_message(doc):
+                select(float(x))
         finally:
             self._locked = False
 
@@ -249,7 +270,7 @@ class SpeedViews:
             fig.add_layout(span)
             self.spans.append(span)
             if on_tap is not None:
-                fig.on_event(Tap, lambda event: self.tapped(on_tap, event.x))
+                fig.on_event(Tap, lambda event, fig=fig: self.tapped(on_tap, event.x, fig.document))
                 fig.toolbar.tools = [t for t in fig.toolbar.tools if not isinstance(t, TapTool)]
                 self.tap_figures.append(fig)
         return add_span

@@ -18,7 +18,9 @@
 
 from __future__ import annotations
 
+import asyncio
 import copy
+import threading
 import warnings
 
 import numpy as np
@@ -199,3 +201,54 @@ def test_the_branch_uses_the_model_files_modes() -> None:
         got = getattr(nl, d)
         assert got.attrs == run.attrs and got.attrs["direction"] == d
         np.testing.assert_allclose(got.sf_te.values, run.sf_te.values, rtol=1e-9)
+
+
+def test_in_a_served_document_the_changes_go_out_as_one_message(monkeypatch) -> None:
+    """:func:`live.one_message` (what a tap runs in): with a session and a connection (as ``panel serve``
+    has), a tap's kinds of change are written as one PATCH-DOC message (Panel's combined write), none
+    through Bokeh's one-message-per-event path (``ServerSession._document_patched``: 12 messages per tap
+    before, seen in chromium's websocket frames); outside a served document nothing is held."""
+    import panel.io.document as pdoc
+    from panel.io.state import state
+    from tornado.ioloop import IOLoop
+
+    from gearframe.dashboard.live import one_message
+
+    from .test_dashboard_sweep_race_issue16 import _served_document
+
+    writes, per_event = [], []
+
+    class _Conn:
+        _socket = object()
+        protocol = Protocol()
+
+    async def tap() -> None:
+        doc = _served_document(IOLoop.current())
+        session = doc.session_context._session
+        monkeypatch.setattr(session, "_document_patched", per_event.append)
+        src, title, span, rng = ColumnDataSource({"dte": [0.0, 1.0]}), Title(text="DTE at 1.0 rad/s"), Span(), Range1d()
+        for m in (src, title, span, rng):
+            doc.add_root(m)
+        per_event.clear()  # the roots added
+        session._subscribed_connections.add(_Conn())
+        monkeypatch.setattr(pdoc, "write_events", lambda d, conns, events: writes.append(list(events)))
+        monkeypatch.setitem(state._loaded, doc, True)  # the page loaded, on the server's thread:
+        monkeypatch.setitem(state._thread_id_, doc, threading.get_ident())
+        with one_message(doc):
+            send_columns(src, {"dte": [2.0, 3.0]})
+            title.text = "DTE at 2.0 rad/s"
+            span.location = 2.0
+            rng.update(start=-1.0, end=4.0)
+
+    asyncio.run(tap())
+    assert len(writes) == 1 and per_event == []
+    assert [(type(e.model).__name__, e.attr) for e in writes[0]] == [
+        ("ColumnDataSource", "data"), ("Title", "text"), ("Span", "location"), ("Range1d", "start"), ("Range1d", "end")]
+    msg = Protocol().create("PATCH-DOC", writes[0])
+    assert "DTE at 2.0 rad/s" in str(msg.content) and not _defines_models(msg.content["events"])
+    doc = Document()  # not served: nothing held, the changes are made at once
+    src = ColumnDataSource({"a": [1]})
+    doc.add_root(src)
+    with one_message(doc):
+        src.data = {"a": [2]}
+        assert doc.callbacks.hold_value is None and list(src.data["a"]) == [2]
