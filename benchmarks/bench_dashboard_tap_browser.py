@@ -126,6 +126,15 @@ def _sweep(pg, n: int, wait: str = "done", timeout: float = 600.0) -> None:
         pg.wait_for_timeout(250)
 
 
+#: PATCH-DOC messages the page received (one per websocket header frame), appended by measure()
+PATCHES: list[float] = []
+
+
+def _count_patches(ws) -> None:
+    ws.on("framereceived", lambda f: PATCHES.append(time.perf_counter())
+          if isinstance(f, str) and '"msgtype": "PATCH-DOC"' in f[:120] else None)
+
+
 def tap_phases(pg, n: int) -> list[dict[str, float]]:
     """Tap ``n`` times at x fractions of the SF(TE) plot (a different computed speed each time); each
     tap's phases [s] (see the module doc)."""
@@ -135,6 +144,7 @@ def tap_phases(pg, n: int) -> list[dict[str, float]]:
     for k in range(n):
         fx = 0.12 + 0.5 * ((k * 0.37) % 1.0)
         t0 = time.perf_counter()
+        n0 = len(PATCHES)
         pg.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
         try:
             pg.wait_for_function("() => window.__gf.paint !== null", timeout=20_000, polling="raf")
@@ -145,7 +155,7 @@ def tap_phases(pg, n: int) -> list[dict[str, float]]:
         t = pg.evaluate("() => window.__gf")
         out.append({"wall": wall, "round_trip": (t["patch"] - t["click"]) / 1e3,
                     "render": (t["paint"] - t["patch"]) / 1e3, "total": (t["paint"] - t["click"]) / 1e3,
-                    "events": t["events"], "layouts": t["layouts"], "relayouts": t["relayouts"], "kinds": sorted(set(t["kinds"]))})
+                    "events": t["events"], "layouts": t["layouts"], "relayouts": t["relayouts"], "messages": len(PATCHES) - n0, "kinds": sorted(set(t["kinds"]))})
     return out
 
 
@@ -155,6 +165,7 @@ def measure(b, root: Path, taps: int, busy: bool) -> dict[str, list[dict[str, fl
     rows: dict[str, list[dict[str, float]]] = {}
     try:
         pg = b.new_page(viewport={"width": 1600, "height": 1100})
+        pg.on("websocket", _count_patches)
         pg.goto(url, wait_until="load", timeout=120_000)
         pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
         _sweep(pg, 8)
@@ -213,7 +224,8 @@ def main() -> None:
                   f"{m['render']:.3f} s; Playwright wall {m['wall']:.3f} s; document events per tap "
                   f"{statistics.median(x['events'] for x in r):.0f}, plot layouts per tap "
                   f"{statistics.median(x['layouts'] for x in r):.0f} (max {max(x['layouts'] for x in r)}), page layouts per tap "
-                  f"{statistics.median(x['relayouts'] for x in r):.0f} (max {max(x['relayouts'] for x in r)})")
+                  f"{statistics.median(x['relayouts'] for x in r):.0f} (max {max(x['relayouts'] for x in r)}), PATCH-DOC messages per tap "
+                  f"{statistics.median(x['messages'] for x in r):.0f}")
             print(f"  changes: {', '.join(sorted({k for x in r for k in x['kinds']}))}")
     if "before" in res:
         for case in res["now"]:
