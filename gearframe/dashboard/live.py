@@ -19,6 +19,11 @@ level, so moving it repaints only the plots' overlay canvas (not their curves, a
 the ``TapTool`` is dropped (it selected the tapped curve, re-drawing the plot with the other
 glyphs dimmed).
 
+Session 5 (docs/dashboard.md "#16 session 5: tap as data"): the "one patch" was one callback
+but 12 websocket messages (Bokeh's server writes one per event); :func:`one_message` sends a tap's
+changes as one PATCH-DOC message; :func:`send_columns` sends only the columns that changed; the y
+tick labels run along the axis, so a new y range does not resize the axis (no plot layout).
+
 The HoloViews functions of :mod:`.plots` stay what notebooks and the HTML export use.
 """
 
@@ -40,7 +45,7 @@ from ..results.model_plots import UM, _color
 from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
 
 __all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document",
-           "send_columns"]
+           "send_columns", "one_message"]
 
 _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
