@@ -1,16 +1,23 @@
 """Issue 16 (tap latency, session 4): one tap on SF(TE) in headless Debian chromium, in phases.
 
 Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 9] [--busy] [--before DIR]``.
-``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``)
-in the same run, one server after the other, and print the ratio.
+``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``
+or ``git worktree add --detach DIR b20819a``) in the same run, one server after the other (``--now-first``:
+this tree first), and print the ratio.
+
+Session 5 also counts, per tap, the Bokeh plot layouts (``PlotView.compute_layout``) and page layouts
+(``invalidate_layout`` of a pane, row or column) from the click until 0.4 s after the painted frame,
+and lists the kinds of document changes (model type . attribute) the tap caused.
 
 Serves the explorer (``panel serve dashboards/explorer.py``), runs an 8-speed sweep of
 single_stage_spur in one page, then taps the SF(TE) plot at different speeds. The page itself
 records, with ``performance.now()``:
 
 * ``click``: the pointer-up of the tap;
-* ``patch``: the server's change reaching the page's Bokeh document (the spectrum's title at the
-  new speed: it comes in the same message as the spectrum and DTE data);
+* ``patch``: the server's changes reaching the page's Bokeh document: the spectrum's and the DTE's
+  titles at the new speed and the three selected-speed lines moved (session 4 stopped at the
+  spectrum's title; before session 5 the server sent one message per change, the DTE and the lines
+  after that title);
 * ``paint``: the second animation frame after that (the canvases redrawn and the frame shown).
 
 So ``patch - click`` is the event's round trip (websocket, server work) and ``paint - patch``
@@ -35,18 +42,35 @@ ROOT = Path(__file__).resolve().parents[1]
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--disable-sync", "--no-first-run"]
 
-#: JS: watch the document; record the tap and the first spectrum title change after it
+#: JS: watch the document; record the tap, the arrival of the last of its changes (both titles, the
+#: three lines), the document's change events (model type . attribute) and the layouts of the Bokeh plots until the frame is painted
 HOOK = """() => {
   const doc = window.Bokeh.documents[0];
-  const t = window.__gf = {click: null, patch: null, paint: null, events: 0};
+  const t = window.__gf = {click: null, patch: null, paint: null, events: 0, layouts: 0, relayouts: 0, kinds: []};
   document.addEventListener("pointerup", () => { t.click = performance.now(); t.patch = t.paint = null;
-                                                  t.events = 0; }, true);
+                                                  t.events = 0; t.layouts = t.relayouts = 0; t.kinds = [];
+                                                  t.spectrum = t.dte = false; t.spans = 0; }, true);
+  for (const v of window.Bokeh.index.query((v) => typeof v.compute_layout === "function" && v.frame != null)) {
+    const own = v.compute_layout;
+    v.compute_layout = function (...a) { if (t.click !== null) { t.layouts += 1; t.kinds.push("layout " + (v.model.title ? String(v.model.title.text).slice(0, 12) : "?")); }
+                                         return own.apply(this, a); };
+  }
+  for (const v of window.Bokeh.index.query((v) => typeof v.invalidate_layout === "function" && v.frame == null)) {
+    const own = v.invalidate_layout;  // a layout of the page (panes, rows, columns) from a view of it
+    v.invalidate_layout = function (...a) { if (t.click !== null) { t.relayouts += 1;
+                                            t.kinds.push("page layout from " + v.model.type); }
+                                            return own.apply(this, a); };
+  }
   doc.on_change((ev) => {
     if (t.click === null) return;
     t.events += 1;
     const m = ev.model;
-    if (t.patch === null && m && (m.type === "Title" || m.constructor.name === "Title")
-        && String(m.text).startsWith("DTE spectrum at")) {
+    t.kinds.push(m ? m.type + "." + (ev.attr === "inner_width" && m.title ? "inner_width (" + String(m.title.text).slice(0, 12) + ")" : ev.attr || ev.constructor.name) : "message " + (ev.msg_type || Object.keys(ev).join("/")));
+    const title = m && (m.type === "Title" || m.constructor.name === "Title") ? String(m.text) : "";
+    if (title.startsWith("DTE spectrum at")) t.spectrum = true;
+    if (title.startsWith("DTE at")) t.dte = true;
+    if (m && m.type === "Span" && ev.attr === "location") t.spans += 1;
+    if (t.patch === null && t.spectrum && t.dte && t.spans >= 3) {
       t.patch = performance.now();
       requestAnimationFrame(() => requestAnimationFrame(() => { t.paint = performance.now(); }));
     }
@@ -102,6 +126,15 @@ def _sweep(pg, n: int, wait: str = "done", timeout: float = 600.0) -> None:
         pg.wait_for_timeout(250)
 
 
+#: PATCH-DOC messages the page received (one per websocket header frame), appended by measure()
+PATCHES: list[float] = []
+
+
+def _count_patches(ws) -> None:
+    ws.on("framereceived", lambda f: PATCHES.append(time.perf_counter())
+          if isinstance(f, str) and '"msgtype": "PATCH-DOC"' in f[:120] else None)
+
+
 def tap_phases(pg, n: int) -> list[dict[str, float]]:
     """Tap ``n`` times at x fractions of the SF(TE) plot (a different computed speed each time); each
     tap's phases [s] (see the module doc)."""
@@ -111,17 +144,18 @@ def tap_phases(pg, n: int) -> list[dict[str, float]]:
     for k in range(n):
         fx = 0.12 + 0.5 * ((k * 0.37) % 1.0)
         t0 = time.perf_counter()
+        n0 = len(PATCHES)
         pg.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
         try:
             pg.wait_for_function("() => window.__gf.paint !== null", timeout=20_000, polling="raf")
         except Exception:  # the same speed again (no title change) or lost: not counted
             continue
         wall = time.perf_counter() - t0
+        pg.wait_for_timeout(400)  # layouts and changes sent back after the frame are counted too
         t = pg.evaluate("() => window.__gf")
         out.append({"wall": wall, "round_trip": (t["patch"] - t["click"]) / 1e3,
                     "render": (t["paint"] - t["patch"]) / 1e3, "total": (t["paint"] - t["click"]) / 1e3,
-                    "events": t["events"]})
-        pg.wait_for_timeout(400)
+                    "events": t["events"], "layouts": t["layouts"], "relayouts": t["relayouts"], "messages": len(PATCHES) - n0, "kinds": sorted(set(t["kinds"]))})
     return out
 
 
@@ -131,6 +165,7 @@ def measure(b, root: Path, taps: int, busy: bool) -> dict[str, list[dict[str, fl
     rows: dict[str, list[dict[str, float]]] = {}
     try:
         pg = b.new_page(viewport={"width": 1600, "height": 1100})
+        pg.on("websocket", _count_patches)
         pg.goto(url, wait_until="load", timeout=120_000)
         pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
         _sweep(pg, 8)
@@ -165,10 +200,13 @@ def main() -> None:
     ap.add_argument("--taps", type=int, default=9)
     ap.add_argument("--busy", action="store_true", help="a second session sweeps type A (160 speeds) meanwhile")
     ap.add_argument("--before", type=Path, default=None, help="an older source tree to serve in the same run")
+    ap.add_argument("--now-first", action="store_true", help="serve this tree before the --before one")
     a = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
     trees = ([("before", a.before.resolve())] if a.before else []) + [("now", ROOT)]
+    if a.now_first:  # the other order, to see the drift of the machine's load between the two
+        trees.reverse()
     res: dict[str, dict[str, list[dict[str, float]]]] = {}
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS, headless=True)
@@ -184,7 +222,11 @@ def main() -> None:
             print(f"{name}, {case} ({len(r)} taps): click to painted median {m['total']:.3f} s (max "
                   f"{max(x['total'] for x in r):.3f}) = round trip {m['round_trip']:.3f} s + browser render "
                   f"{m['render']:.3f} s; Playwright wall {m['wall']:.3f} s; document events per tap "
-                  f"{statistics.median(x['events'] for x in r):.0f}")
+                  f"{statistics.median(x['events'] for x in r):.0f}, plot layouts per tap "
+                  f"{statistics.median(x['layouts'] for x in r):.0f} (max {max(x['layouts'] for x in r)}), page layouts per tap "
+                  f"{statistics.median(x['relayouts'] for x in r):.0f} (max {max(x['relayouts'] for x in r)}), PATCH-DOC messages per tap "
+                  f"{statistics.median(x['messages'] for x in r):.0f}")
+            print(f"  changes: {', '.join(sorted({k for x in r for k in x['kinds']}))}")
     if "before" in res:
         for case in res["now"]:
             if res["before"].get(case) and res["now"][case]:

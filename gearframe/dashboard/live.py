@@ -19,12 +19,18 @@ level, so moving it repaints only the plots' overlay canvas (not their curves, a
 the ``TapTool`` is dropped (it selected the tapped curve, re-drawing the plot with the other
 glyphs dimmed).
 
+Session 5 (docs/dashboard.md "#16 session 5: tap as data"): the "one patch" was one callback
+but 12 websocket messages (Bokeh's server writes one per event); :func:`one_message` sends a tap's
+changes as one PATCH-DOC message; :func:`send_columns` sends only the columns that changed; the y
+tick labels run along the axis, so a new y range does not resize the axis (no plot layout).
+
 The HoloViews functions of :mod:`.plots` stay what notebooks and the HTML export use.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -38,7 +44,8 @@ from ..results import postprocess as pp
 from ..results.model_plots import UM, _color
 from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
 
-__all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document"]
+__all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document",
+           "send_columns", "one_message"]
 
 _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
@@ -47,7 +54,32 @@ def _figure(title: str, xlabel: str, ylabel: str, **kw: Any) -> Any:
     fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, tools=_TOOLS, sizing_mode="stretch_width",
                  height=300, min_height=280, **kw)
     fig.add_layout(Legend(items=[], click_policy="hide"), "right")
+    # y tick labels along the axis: the axis' width is then the labels' line height, the same for
+    # every range, so a tap's new y range re-draws the plot without re-laying it out (with horizontal
+    # labels "0.5" → "12.5" widens the axis: BokehJS re-computes the plot's layout and sends its
+    # new inner_width back to the server)
+    fig.yaxis.major_label_orientation = "vertical"
     return fig
+
+
+def send_columns(src: ColumnDataSource, cols: Mapping[str, Any]) -> None:
+    """Set ``src``'s columns to ``cols``, sending the browser only those that changed: one
+    ``ColumnDataChanged`` naming them (the DTE's angles, the spectrum's orders stay where they are);
+    the whole ``data`` when a column is added, removed or changes length."""
+    old = src.data
+    if set(old) != set(cols) or any(len(old[k]) != len(v) for k, v in cols.items()):
+        src.data = dict(cols)
+        return
+    changed = {k: v for k, v in cols.items() if not _same(old[k], v)}
+    if changed:
+        src.data.update(changed)
+
+
+def _same(a: Any, b: Any) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape or a.dtype.kind != b.dtype.kind:
+        return False
+    return bool(np.array_equal(a, b)) if a.dtype.kind in "fiu" else a.tolist() == b.tolist()
 
 
 def spectrum_figure(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | None = None, *,
@@ -81,8 +113,8 @@ def update_spectrum(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float,
     fig, sources = built
     s, lines = spectrum_lines(ds, speed, shaft_orders, 4, freq_unit)
     for line, src, labels in zip(lines, sources[::2], sources[1::2]):
-        src.data = {"spectrum_order": line["x"], "spectrum_amplitude": line["amp"]}
-        labels.data = {"x": line["lx"], "y": line["ly"], "text": line["text"]}
+        send_columns(src, {"spectrum_order": line["x"], "spectrum_amplitude": line["amp"]})
+        send_columns(labels, {"x": line["lx"], "y": line["ly"], "text": list(line["text"])})
     x = np.concatenate([line["x"] for line in lines])
     top = max(float(np.nanmax(line["amp"], initial=0.0)) for line in lines)
     pad = 0.03 * (float(x.max() - x.min()) or 1.0)
@@ -119,7 +151,7 @@ def update_dte(built: tuple[Any, list[Any]], ds: xr.Dataset, speed: float, speed
     lo, hi = np.inf, -np.inf
     for m, src in zip(ds.mesh.values, sources):
         y = one.dte.sel(mesh=m).values * UM
-        src.data = {"dte_angle": deg, "dte": y}
+        send_columns(src, {"dte_angle": deg, "dte": y})
         lo, hi = min(lo, float(np.nanmin(y))), max(hi, float(np.nanmax(y)))
     pad = 0.08 * ((hi - lo) or max(abs(hi), 1e-3))
     fig.y_range.update(start=lo - pad, end=hi + pad)
@@ -137,6 +169,24 @@ def in_document(model: Any, fn: Callable[[], None]) -> None:
         fn()
     else:
         doc.add_next_tick_callback(fn)
+
+
+@contextmanager
+def one_message(doc: Any) -> Iterator[None]:
+    """Hold the served ``doc``'s changes made in the body and send them in one PATCH-DOC message.
+
+    Bokeh's server session writes one message per document event (a tap: 12 messages, each its own
+    header/metadata/content frames, written one after the other: the browser applied and painted
+    them in two or three goes over ~100 ms); Panel's ``hold`` (with the document as Panel's current
+    one) combines the held events into one message per connection. Outside a served document:
+    nothing held."""
+    if doc is None or getattr(doc, "session_context", None) is None:
+        yield
+        return
+    from panel.io.state import set_curdoc
+
+    with set_curdoc(doc), pn.io.hold(doc):
+        yield
 
 
 class SpeedViews:
@@ -190,14 +240,16 @@ class SpeedViews:
 
         apply(spec[0], update)
 
-    def tapped(self, select: Callable[[float], Any], x: float | None) -> None:
+    def tapped(self, select: Callable[[float], Any], x: float | None, doc: Any = None) -> None:
         """A tap at ``x`` (plot units) on a speed plot: ``select(x)`` with the views changed at once
-        (a Bokeh event callback runs with the document locked: one patch goes out)."""
+        (a Bokeh event callback runs with the document locked) and, in the served ``doc``, all the
+        changes in one PATCH-DOC message (:func:`one_message`)."""
         if x is None or not np.isfinite(x):
             return
         self._locked = True
         try:
-            select(float(x))
+            with one_message(doc):
+                select(float(x))
         finally:
             self._locked = False
 
@@ -223,7 +275,7 @@ class SpeedViews:
             fig.add_layout(span)
             self.spans.append(span)
             if on_tap is not None:
-                fig.on_event(Tap, lambda event: self.tapped(on_tap, event.x))
+                fig.on_event(Tap, lambda event, fig=fig: self.tapped(on_tap, event.x, fig.document))
                 fig.toolbar.tools = [t for t in fig.toolbar.tools if not isinstance(t, TapTool)]
                 self.tap_figures.append(fig)
         return add_span
