@@ -37,7 +37,17 @@ import numpy as np
 import panel as pn
 import xarray as xr
 from bokeh.events import Tap
-from bokeh.models import ColumnDataSource, HoverTool, LabelSet, Legend, LegendItem, Range1d, Span, TapTool
+from bokeh.models import (
+    ColumnDataSource,
+    HoverTool,
+    LabelSet,
+    Legend,
+    LegendItem,
+    Range1d,
+    SaveTool,
+    Span,
+    TapTool,
+)
 from bokeh.plotting import figure
 
 from ..results import postprocess as pp
@@ -50,9 +60,12 @@ __all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "up
 _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
 
-def _figure(title: str, xlabel: str, ylabel: str, **kw: Any) -> Any:
+def _figure(title: str, xlabel: str, ylabel: str, filename: str, **kw: Any) -> Any:
     fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, tools=_TOOLS, sizing_mode="stretch_width",
                  height=300, min_height=280, **kw)
+    for tool in fig.toolbar.tools:  # a named save needs no prompt() (see svgexport.name_save_files)
+        if isinstance(tool, SaveTool):
+            tool.filename = filename
     fig.add_layout(Legend(items=[], click_policy="hide"), "right")
     # y tick labels along the axis: the axis' width is then the labels' line height, the same for
     # every range, so a tap's new y range re-draws the plot without re-laying it out (with horizontal
@@ -87,7 +100,8 @@ def spectrum_figure(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, flo
     """|DTE spectrum| at the computed speed nearest ``speed``: one set of spikes and labels per mesh
     in its colour (what :func:`~.plots.spectrum` draws), as a Bokeh figure to change in place with
     :func:`update_spectrum`. Returns the figure and its data sources (spikes, labels of each mesh)."""
-    fig = _figure("", spectrum_xlabel(freq_unit), "|DTE| [µm]", x_range=Range1d(0.0, 1.0), y_range=Range1d(0.0, 1.0))
+    fig = _figure("", spectrum_xlabel(freq_unit), "|DTE| [µm]", "gearframe-dte-spectrum",
+                  x_range=Range1d(0.0, 1.0), y_range=Range1d(0.0, 1.0))
     sources = []
     for i in range(ds.mesh.size):
         src = ColumnDataSource({"spectrum_order": [], "spectrum_amplitude": []})
@@ -130,7 +144,8 @@ def dte_figure(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> tuple
     """DTE over one base period at the computed speed nearest ``speed``, one line per mesh (a Bokeh
     figure and its sources, changed in place by :func:`update_dte`)."""
     deg = np.degrees(ds.angle.values)
-    fig = _figure("", "driver angle [deg]", "DTE [µm]", x_range=Range1d(float(deg.min()), float(deg.max())),
+    fig = _figure("", "driver angle [deg]", "DTE [µm]", "gearframe-dte-trace",
+                  x_range=Range1d(float(deg.min()), float(deg.max())),
                   y_range=Range1d(-1.0, 1.0))
     sources = []
     for i, m in enumerate(ds.mesh.values):

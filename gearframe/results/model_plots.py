@@ -102,8 +102,8 @@ def layout_sketch(model: Any, system: Any | None = None) -> hv.Overlay:
                                         float(centers[g.shaft][1]) * 1e3 + pitch_radius(g) * 1e3)] or [-1, 1]
     pad = 0.05 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
     return hv.Overlay(els).opts(
-        hv.opts.Overlay(title=f"Layout of {model.name} (transverse plane)", data_aspect=1, responsive=True,
-                        min_height=320, xlabel="x [mm]", ylabel="y [mm]", show_legend=False,
+        hv.opts.Overlay(title=f"Layout of {model.name}", data_aspect=1, responsive=True,
+                        min_height=320, xlabel="x [mm] (transverse plane)", ylabel="y [mm]", show_legend=False,
                         xlim=(min(xs) - pad, max(xs) + pad), ylim=(min(ys) - pad, max(ys) + pad)))
 
 

@@ -43,3 +43,16 @@ def test_speed_plots_drop_overlapping_tick_labels():
 def test_stacked_panes_have_a_minimum_width():
     panes = layout.stacked(pn.pane.HoloViews(None), pn.pane.Bokeh(None), min_width=layout.MIN_PLOT_WIDTH)
     assert [(p.min_width, p.sizing_mode) for p in panes] == [(440, "stretch_width")] * 2
+
+
+def test_tap_views_save_tools_are_named():
+    """The spectrum and DTE figures of a tap (dashboard.live, built once and updated in place with a
+    changing title) name their save tools too: without a name BokehJS asks prompt() and saves nothing."""
+    from gearframe.dashboard import live
+
+    sp = np.array([100.0, 200.0])
+    angle = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    ds = xr.Dataset({"dte": (("speed", "mesh", "angle"), np.ones((2, 1, 8)) * 1e-6)},
+                    coords={"speed": sp, "mesh": ["stage1"], "angle": angle})
+    fig, _ = live.dte_figure(ds, 100.0)
+    assert [t.filename for t in fig.select({"type": SaveTool})] == ["gearframe-dte-trace"]
