@@ -223,18 +223,25 @@ def test_short_sweep_runs_and_click_shows_spectrum(page, shots):
     assert _glyph_points(page, "sf_te") == 6
     sel = page.locator(".gf-selected")
     sel.wait_for(timeout=10_000)
-    # a click near either end of the speed axis selects the nearest computed speed
-    box = page.locator(".gf-sfte .bk-Canvas").first.bounding_box() or page.locator(
-        ".gf-sfte canvas").first.bounding_box()
+    # a click in the plot area selects the nearest computed speed (the first speed is selected
+    # already, so the clicks aim at others: the legend is to the right of the plot area)
+    first = _text(sel)
     texts = []
-    for fx in (0.15, 0.6):  # inside the plot area (the legend is to the right)
+    for fx in (0.6, 0.35):
         before = _text(sel)
-        page.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
-        deadline = time.monotonic() + 30  # a loaded shared machine; the latency is measured elsewhere
-        while _text(sel) == before and time.monotonic() < deadline:
-            page.wait_for_timeout(100)
+        for _attempt in range(3):  # the plot is measured just before each click: on a loaded machine
+            # the stacked plots may still move while the page settles, and a click then misses them
+            plot = page.locator(".gf-sfte canvas").first
+            plot.scroll_into_view_if_needed()
+            box = plot.bounding_box()
+            page.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
+            deadline = time.monotonic() + 15  # a loaded shared machine; the latency is measured elsewhere
+            while _text(sel) == before and time.monotonic() < deadline:
+                page.wait_for_timeout(100)
+            if _text(sel) != before:
+                break
         texts.append(_text(sel))
-    assert "Selected speed" in texts[0] and texts[0] != texts[1], texts
+    assert "Selected speed" in texts[0] and first != texts[0] != texts[1], (first, texts)
     speed = texts[1].split("Selected speed:")[1].split("rad/s")[0].strip()
     deadline = time.monotonic() + 10
     while not any(t.startswith(f"DTE spectrum at {speed} rad/s") for t in _titles(page)):
