@@ -23,6 +23,7 @@ from gearframe.elements.shaft import hutchinson_shear_coefficient
 from gearframe.model.load import catalog_path
 from gearframe.system.gyroscopic import system_gyroscopic_matrix
 from gearframe.system.modal import degenerate_group
+from tests.system.test_ritz_basis import _whirl_frequencies
 
 from .test_gyroscopic import ID, IP, KT, MD, NU, D, E, L
 
@@ -40,15 +41,6 @@ def heavy_disk(gyroscopic: bool = True, unbalance: bool = False) -> gf.Model:
         raw["excitations"] = [{"model": "unbalance", "shaft": "input", "node": 0, "amount": "1e-3 kg*m",
                                "phase": "0 deg"}]
     return gf.load(raw)
-
-
-def _whirl_frequencies(r, speed: float) -> np.ndarray:
-    """Undamped frequencies [Hz] of δ̈ + Ω Φᵀ G Φ δ̇ + diag(ω²) δ = 0 (state-space eigenvalues)."""
-    k = r.problem.stiffness
-    n = k.shape[0]
-    G = np.zeros((n, n)) if r.gyroscopic is None else r.gyroscopic
-    lam = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-k, -speed * G]]))
-    return np.sort(lam.imag[lam.imag > 0]) / (2 * np.pi)
 
 
 def test_default_basis_keeps_the_heavy_disk_whirl_pair():
