@@ -10,8 +10,8 @@ import xarray as xr
 
 import gearframe as gf
 from gearframe.analysis import sweep as sweep_mod
-from gearframe.analysis import sweep_plan
 from gearframe.results.store import load_results, save
+from tests.analysis._chunks import Boom, count_chunks, crash_after
 
 SPEEDS = np.array([150.0, 420.0, 700.0, 980.0, 1260.0, 1540.0])
 DEPTH = "meshes[0].deviations[0].depth"
@@ -122,19 +122,7 @@ def test_reduced_system_reused_across_chunks(base, monkeypatch, opts):
 @pytest.mark.slow
 def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, reference):
     store = tmp_path / "s.zarr"
-    real = sweep_plan.compute_chunk
-    calls: list[tuple[float, ...]] = []
-
-    class Boom(RuntimeError):
-        pass
-
-    def crashing(*args, **kw):
-        if len(calls) == 2:
-            raise Boom("simulated crash")
-        calls.append(tuple(args[4]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(sweep_plan, "compute_chunk", crashing)
+    crash_after(monkeypatch, 2)
     with pytest.raises(Boom):
         gf.sweep(base, SPEEDS, store=store, speed_chunk=2, scheduler="sync")
     done = sweep_mod.store_status(store).values
@@ -144,13 +132,7 @@ def test_store_resume_computes_only_missing_chunks(base, tmp_path, monkeypatch, 
     np.testing.assert_allclose(partial["sf_te"].values[2 * first:2 * first + 2],
                                reference["sf_te"].values[2 * first:2 * first + 2], rtol=1e-12)
 
-    calls.clear()
-
-    def counting(*args, **kw):
-        calls.append(tuple(args[4]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(sweep_plan, "compute_chunk", counting)
+    calls = count_chunks(monkeypatch)
     ds = gf.sweep(base, SPEEDS, store=store, scheduler="threads")  # speed_chunk taken from the store
     assert len(calls) == 1  # only the missing chunk
     assert calls[0] == tuple(SPEEDS[2 * np.flatnonzero(~done)[0]:][:2])

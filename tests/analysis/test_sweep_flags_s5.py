@@ -21,8 +21,8 @@ import pytest
 import xarray as xr
 
 import gearframe as gf
-from gearframe.analysis import sweep_plan
 from gearframe.analysis.sweep import store_status
+from tests.analysis._chunks import Boom, crash_after, restore
 
 SPEEDS = np.linspace(1300.0, 1600.0, 7)
 OPTS = {"modes": 20, "damping": 0.01, "max_iterations": 12}
@@ -103,23 +103,11 @@ def test_parameter_sweep_attrs_are_the_union_over_points(model, reference):
 @pytest.mark.slow
 def test_store_interrupted_after_one_chunk_then_resumed_holds_all_flags(model, reference, tmp_path, monkeypatch):
     store = tmp_path / "flags.zarr"
-    real = sweep_plan.compute_chunk
-    calls: list[tuple[float, ...]] = []
-
-    class Boom(RuntimeError):
-        pass
-
-    def crashing(*args, **kw):
-        if calls:
-            raise Boom("simulated crash after one chunk")
-        calls.append(tuple(args[4]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(sweep_plan, "compute_chunk", crashing)
+    crash_after(monkeypatch, 1)
     with pytest.raises(Boom):
         _quiet(gf.sweep, model, SPEEDS, store=store, speed_chunk=4, scheduler="sync", **OPTS)
     assert int(store_status(store).values.sum()) == 1
-    monkeypatch.setattr(sweep_plan, "compute_chunk", real)
+    restore(monkeypatch)
     ds = _quiet(gf.sweep, model, SPEEDS, store=store, **OPTS)
     assert bool(store_status(store).values.all())
     _assert_flags_equal(ds.compute(), reference)
