@@ -11,6 +11,7 @@ from ..errors import InputError
 from ..model import load
 from ..results.descriptions import describe
 from ..results.postprocess import total_te
+from ..system.blas import single_blas_thread
 from ..units import to_si_array, unit_attrs
 from .approach import weighted_approach
 from .options import BUILD_OPTIONS, split_options
@@ -32,6 +33,7 @@ def speeds_array(speed: Any, model=None) -> np.ndarray:
     return out
 
 
+@single_blas_thread
 def run(model, speed=None, solver: str | None = None, *, progress: bool = False, **opts: Any) -> xr.Dataset:
     """Periodic steady-state response at each speed (the contract's run dataset).
 

@@ -29,6 +29,7 @@ from ..mesh.structure import MeshFrame, mesh_frame
 from ..model.load import Model
 from ..model.schema import ModelSpec
 from . import planetary_fe
+from .blas import one_blas_thread
 from .dofs import DofMap
 from .kinematics import Kinematics, kinematics
 from .refinement import segment_elements
@@ -86,7 +87,8 @@ class System:
         try:
             return self._cache[key]
         except KeyError:
-            value = self._cache[key] = build()
+            with one_blas_thread():  # bit-equal whatever the process's BLAS threads (issue #16 s6)
+                value = self._cache[key] = build()
             return value
 
     def excitations(self, samples: int | None = None):

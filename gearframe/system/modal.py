@@ -89,7 +89,10 @@ def _sparse_modes(K: np.ndarray, M: np.ndarray, U: np.ndarray, k: int):
     f = U.shape[1]
     scale = float(Ks.diagonal().sum() / max(Ms.diagonal().sum(), 1e-300))
     sigma = -1e-6 * scale
-    w2, phi = spla.eigsh(Ks, k=k, M=Ms, sigma=sigma, which="LM", tol=1e-10)
+    # a fixed start vector: ARPACK's own (v0=None) continues one random sequence per process, so
+    # the same solve gave other last bits after other solves (issue #16 s6, stores resumed elsewhere)
+    v0 = np.random.default_rng(0).uniform(-1.0, 1.0, Ks.shape[0])
+    w2, phi = spla.eigsh(Ks, k=k, M=Ms, sigma=sigma, which="LM", tol=1e-10, v0=v0)
     order = np.argsort(w2)
     w2, phi = w2[order], phi[:, order]
     if f:

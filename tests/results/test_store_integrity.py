@@ -23,11 +23,11 @@ import pytest
 import xarray as xr
 
 import gearframe as gf
-from gearframe.analysis import sweep_plan
 from gearframe.cli import main
 from gearframe.results import lock as locks
 from gearframe.results.integrity import verify
 from gearframe.results.store import load_results, save, store_status
+from tests.analysis._chunks import count_chunks
 
 SPEEDS = np.array([150.0, 420.0, 700.0, 980.0, 1260.0, 1540.0])
 
@@ -66,18 +66,6 @@ def _flip(path: Path, where: float = 0.5) -> None:
     data = bytearray(path.read_bytes())
     data[int(len(data) * where)] ^= 0x10
     path.write_bytes(bytes(data))
-
-
-def _counting(monkeypatch) -> list[tuple[float, ...]]:
-    calls: list[tuple[float, ...]] = []
-    real = sweep_plan.compute_chunk
-
-    def counting(*args, **kw):
-        calls.append(tuple(args[4]))
-        return real(*args, **kw)
-
-    monkeypatch.setattr(sweep_plan, "compute_chunk", counting)
-    return calls
 
 
 @pytest.mark.slow
@@ -120,7 +108,7 @@ def test_damaged_chunks_are_named_and_only_their_sweep_chunks_recomputed(intact,
         assert name in out
     assert "DAMAGED: 4 problem(s)" in out
 
-    calls = _counting(monkeypatch)
+    calls = count_chunks(monkeypatch)
     with pytest.warns(UserWarning, match="4 damaged chunk"):
         gf.sweep(base, SPEEDS, store=path, scheduler="sync")
     assert sorted(calls) == [(420.0,), (700.0,), (1260.0,)]  # only the damaged sweep chunks
@@ -138,7 +126,7 @@ def test_speed_independent_chunk_belongs_to_the_first_speed_chunk(intact, base, 
     chunk.write_bytes(chunk.read_bytes()[:7])  # truncated
     (damage,) = verify(path).damaged
     assert (damage.array, damage.chunk, damage.sweep_chunk) == ("te_under_load", "c/0/0", ((), 0))
-    calls = _counting(monkeypatch)
+    calls = count_chunks(monkeypatch)
     with pytest.warns(UserWarning, match="te_under_load/c/0/0"):
         gf.sweep(base, SPEEDS, store=path)
     assert calls == [(150.0,)]
@@ -221,10 +209,13 @@ def test_stale_and_foreign_locks(tmp_path):
 
 
 _KILLED = textwrap.dedent("""
-    import sys, time
+    import json, sys, time
     import numpy as np
     import gearframe as gf
     from gearframe.analysis import sweep_plan
+    from gearframe.system.blas import blas_threads
+    with open(sys.argv[2], "w") as f:  # the BLAS threads of this process outside gearframe
+        json.dump(blas_threads(), f)
     real = sweep_plan.compute_chunk
     def slow(*a, **k):  # a slow writer, so that the test can kill it mid-sweep
         time.sleep(0.7)
@@ -236,10 +227,14 @@ _KILLED = textwrap.dedent("""
 
 @pytest.mark.slow
 def test_sigkill_mid_sweep_then_resume_equals_uninterrupted(intact, base, tmp_path, monkeypatch):
+    """The killed writer runs with 2 BLAS threads, this process (the reference and the resume) with
+    its own (1 in CI): a store whose chunks come from processes with other thread counts must still
+    be bit-equal (issue #16 s6: the cause of the flake was the thread count, ~1e-13 relative)."""
     ref_path, ref = intact
     path = tmp_path / "k.zarr"
-    env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    child = subprocess.Popen([sys.executable, "-c", _KILLED, str(path)], env=env)
+    env = {**os.environ, "OMP_NUM_THREADS": "2", "OPENBLAS_NUM_THREADS": "2"}
+    threads = tmp_path / "threads.json"
+    child = subprocess.Popen([sys.executable, "-c", _KILLED, str(path), str(threads)], env=env)
     done = 0
     deadline = time.time() + 120
     try:
@@ -255,10 +250,12 @@ def test_sigkill_mid_sweep_then_resume_equals_uninterrupted(intact, base, tmp_pa
         child.send_signal(signal.SIGKILL)
         child.wait()
     assert 2 <= done < 6, "the writer was not caught mid-sweep"
+    if (os.cpu_count() or 1) >= 2:  # the writer's environment really differed
+        assert set(json.loads(threads.read_text())) == {2}
     done_mask = store_status(path).values
     check = verify(path)  # chunks the killed writer had not finished are pending, not damage
     assert check.ok and sorted(c for _, c in check.pending) == list(np.flatnonzero(~done_mask))
-    calls = _counting(monkeypatch)
+    calls = count_chunks(monkeypatch)
     with pytest.warns(UserWarning, match="stale lock") as seen:
         gf.sweep(base, SPEEDS, store=path, scheduler="sync")
     assert not [w for w in seen if "damaged" in str(w.message)]
