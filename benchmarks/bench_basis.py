@@ -19,8 +19,8 @@ each without and with ``residual_vectors`` (static residual vectors + gyroscopic
 * single_stage_spur and type_a_spur with the catalog defaults, 160 speeds 10–1600 rad/s (stability
   on): basis size, wall and CPU of a cold ``gf.run`` (model loaded anew: reduction included), the
   best of two alternated runs each, and max |SF(TE)_auto / SF(TE)_none − 1|;
-* single_stage_spur + a heavy overhung disk (I_p = 3 kg m², tests/rotordynamics/
-  test_gyroscopic_partners.py): basis size, the whirl pair at 1200 rad/s and the synchronous DTE
+* single_stage_spur + a heavy overhung disk (I_p = 3 kg m², ``gearframe.testing.heavy_disk``, as
+  tests/rotordynamics/test_gyroscopic_partners.py): basis size, the whirl pair at 1200 rad/s and the synchronous DTE
   harmonic of an unbalance on the disk at 5 speeds, each against the all-modes reduction.
 
 All in one process, so the ratios carry over (the load average is printed).
@@ -29,7 +29,6 @@ All in one process, so the ratios carry over (the load average is printed).
 from __future__ import annotations
 
 import argparse
-import copy
 import os
 import warnings
 
@@ -37,8 +36,10 @@ import numpy as np
 from _timing import timed, write_json
 
 import gearframe as gf
+from gearframe.analysis.partners import reduced_whirl_frequencies
 from gearframe.analysis.reduction import reduced_system
 from gearframe.results.postprocess import quasi_static_deviation
+from gearframe.testing import heavy_disk
 
 MODELS = ("single_stage_spur", "single_stage_helical", "type_a_spur", "type_b_helical")
 CONFIGS = [(k, rv) for k in (25, 40, 60) for rv in (False, True)]
@@ -82,24 +83,6 @@ def timing(configs) -> dict:
     return out
 
 
-def _heavy_disk(unbalance: bool) -> gf.Model:
-    raw = copy.deepcopy(gf.load("single_stage_spur").raw)
-    raw.setdefault("disks", []).append({"shaft": "input", "node": 0, "mass": "30 kg",
-                                        "diametral_inertia": "1.5 kg*m^2", "polar_inertia": "3 kg*m^2"})
-    if unbalance:
-        raw["excitations"] = [{"model": "unbalance", "shaft": "input", "node": 0, "amount": "1e-3 kg*m",
-                               "phase": "0 deg"}]
-    return gf.load(raw)
-
-
-def _whirl(r, speed: float) -> np.ndarray:
-    k = r.problem.stiffness
-    n = k.shape[0]
-    G = np.zeros((n, n)) if r.gyroscopic is None else r.gyroscopic
-    lam = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-k, -speed * G]]))
-    return np.sort(lam.imag[lam.imag > 0]) / (2 * np.pi)
-
-
 def partners(repeats: int = 2) -> dict:
     """#18 session 5: automatic gyroscopic partners vs none (see the module docstring)."""
     out: dict = {}
@@ -120,10 +103,10 @@ def partners(repeats: int = 2) -> dict:
         print(f"{name:18s} basis none {row['none']['basis']} auto {row['auto']['basis']}  cpu none "
               f"{row['none']['cpu_s']:.2f} s auto {row['auto']['cpu_s']:.2f} s  ratio {row['cpu_ratio']:.3f}  "
               f"max|SF_auto/SF_none-1| {row['sf_auto_vs_none']:.1e}  load {os.getloadavg()[0]:.1f}", flush=True)
-    disk = _heavy_disk(False)
-    full = _whirl(reduced_system(disk, reduced=False), 1200.0)
+    disk = heavy_disk(gyroscopic=None)  # the catalog's gyroscopic setting (on)
+    full = reduced_whirl_frequencies(reduced_system(disk, reduced=False), 1200.0)
     target = full[(full > 100) & (full < 410)]
-    unb = _heavy_disk(True)
+    unb = heavy_disk(gyroscopic=None, unbalance=True)
     speeds = np.array([300.0, 700.0, 1000.0, 1200.0, 1600.0])
 
     def h1(**opts) -> np.ndarray:  # noqa: ANN003
@@ -136,7 +119,7 @@ def partners(repeats: int = 2) -> dict:
     row = {"whirl_all_modes_hz": target.tolist(), "basis_all_modes": int(reduced_system(disk, reduced=False).basis.shape[1])}
     for p in ("none", "auto", "all"):
         r = reduced_system(disk, gyroscopic_partners=p)
-        w = _whirl(r, 1200.0)
+        w = reduced_whirl_frequencies(r, 1200.0)
         err = [float(np.abs(w / f - 1).min()) for f in target]
         dte = h1(gyroscopic_partners=p)
         row[p] = {"basis": int(r.basis.shape[1]), "whirl_error": err,

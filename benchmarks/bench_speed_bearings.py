@@ -29,6 +29,7 @@ import gearframe as gf
 from gearframe.model.load import catalog_path
 from gearframe.system import excitation as exc_module
 from gearframe.system import speed as speed_module
+from gearframe.testing import journal_bearing_raw
 
 
 def models(bearing_modes: str = "ritz"):
@@ -43,18 +44,9 @@ def models(bearing_modes: str = "ritz"):
 
 
 def journal(bearing_modes: str = "ritz", elements_per_segment: int | None = None):
-    raw = tomllib.loads(catalog_path("single_stage_spur").read_text())
-    if elements_per_segment:  # a finer shaft mesh (18: 446 dofs; the catalog's own: 158)
-        for s in raw["shafts"]:
-            s["elements_per_segment"] = elements_per_segment
-    dia = {"input": "80 mm", "output": "90 mm"}
-    raw["elements"] = [{"type": "short_journal_bearing", "shaft": b["shaft"], "node": b["node"], "kzz": b["kzz"],
-                        "load": "15 kN", "clearance": "0.08 mm", "length": "40 mm", "diameter": dia[b["shaft"]],
-                        "viscosity": "0.03 Pa*s"} for b in raw["bearings"]]
-    raw["bearings"] = []
-    raw["operation"]["speed"] = {"start": "100 rad/s", "stop": "1500 rad/s", "num": 8}
-    raw.setdefault("solver", {})["bearing_modes"] = bearing_modes
-    return raw
+    """The journal-bearing unit of tests/rotordynamics/test_bearing_modes_s5.py, without its unbalance
+    (``elements_per_segment`` 18: 446 dofs; the catalog's own: 158)."""
+    return journal_bearing_raw(bearing_modes, elements_per_segment)
 
 
 def main() -> None:

@@ -107,3 +107,19 @@ def system_partners(system, md, idx: np.ndarray, G: np.ndarray, tol: float = PAR
 def tolerance(partners: str) -> float | None:
     """The tolerance on ε (eq. P3) of a ``gyroscopic_partners`` choice (None: no partners)."""
     return {"auto": PARTNER_TOL, "all": ALL_TOL, "none": None}[partners]
+
+
+def reduced_whirl_frequencies(r, speed: float) -> np.ndarray:
+    """Undamped natural frequencies [Hz], ascending, of a reduced system ``r``
+    (:func:`~gearframe.analysis.reduction.reduced_system`) spinning at driver speed ``speed`` [rad/s]:
+
+        δ̈ + Ω Φᵀ[G]Φ δ̇ + diag(ω²) δ = 0          (eq. G2 on the basis Φ, mass-normalised)
+
+    from the state-space eigenvalues λ (f = Im λ / 2π, Im λ > 0). Against the same of
+    ``reduced_system(model, reduced=False)`` it measures what a basis keeps of the whirl: with
+    too few modes a forward/backward pair loses one of its members (docs/rotordynamics.md)."""
+    k = r.problem.stiffness
+    n = k.shape[0]
+    G = np.zeros((n, n)) if r.gyroscopic is None else r.gyroscopic
+    lam = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-k, -float(speed) * G]]))
+    return np.sort(lam.imag[lam.imag > 0]) / (2 * np.pi)

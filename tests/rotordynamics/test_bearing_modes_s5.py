@@ -9,17 +9,15 @@ speed 100 rad/s, an unbalance on the input shaft; 25 pseudo-modes.
 
 from __future__ import annotations
 
-import tomllib
-
 import numpy as np
 import pytest
 
 import gearframe as gf
 from gearframe.analysis import bearing_modes as bm
 from gearframe.analysis.reduction import reduced_system
-from gearframe.model.load import catalog_path
 from gearframe.system import speed as speed_module
 from gearframe.system.modal import _modes, select_modes
+from gearframe.testing import journal_bearing_raw
 
 pytestmark = pytest.mark.filterwarnings("ignore")
 
@@ -28,19 +26,8 @@ UNBALANCE = {"model": "unbalance", "shaft": "input", "node": 1, "amount": "2e-4 
 
 
 def _raw(bearing_modes: str = "ritz", elements_per_segment: int | None = None) -> dict:
-    raw = tomllib.loads(catalog_path("single_stage_spur").read_text())
-    if elements_per_segment:
-        for s in raw["shafts"]:
-            s["elements_per_segment"] = elements_per_segment
-    dia = {"input": "80 mm", "output": "90 mm"}
-    raw["elements"] = [{"type": "short_journal_bearing", "shaft": b["shaft"], "node": b["node"], "kzz": b["kzz"],
-                        "load": "15 kN", "clearance": "0.08 mm", "length": "40 mm", "diameter": dia[b["shaft"]],
-                        "viscosity": "0.03 Pa*s"} for b in raw["bearings"]]
-    raw["bearings"] = []
-    raw["excitations"] = [UNBALANCE]
-    raw["operation"]["speed"] = {"start": "100 rad/s", "stop": "1500 rad/s", "num": 8}
-    raw.setdefault("solver", {})["bearing_modes"] = bearing_modes
-    return raw
+    """gearframe.testing's journal-bearing unit with the unbalance on the input shaft."""
+    return journal_bearing_raw(bearing_modes, elements_per_segment, [UNBALANCE])
 
 
 @pytest.fixture(autouse=True)

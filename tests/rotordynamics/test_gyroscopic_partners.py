@@ -17,30 +17,23 @@ import numpy as np
 import pytest
 
 import gearframe as gf
-from gearframe.analysis.partners import ALL_TOL, PARTNER_TOL, automatic_partners, response_share
+from gearframe.analysis.partners import (
+    ALL_TOL,
+    PARTNER_TOL,
+    automatic_partners,
+    reduced_whirl_frequencies,
+    response_share,
+)
 from gearframe.analysis.reduction import reduced_system
 from gearframe.elements.shaft import hutchinson_shear_coefficient
 from gearframe.model.load import catalog_path
 from gearframe.system.gyroscopic import system_gyroscopic_matrix
 from gearframe.system.modal import degenerate_group
-from tests.system.test_ritz_basis import _whirl_frequencies
+from gearframe.testing import heavy_disk
 
 from .test_gyroscopic import ID, IP, KT, MD, NU, D, E, L
 
 SPEED = 1200.0  # rad/s
-
-
-def heavy_disk(gyroscopic: bool = True, unbalance: bool = False) -> gf.Model:
-    """single_stage_spur (converged shafts, catalog defaults: 40 modes) with a heavy overhung disk
-    (I_p = 3 kg m²) on the input shaft, as tests/rotordynamics/test_gyroscopic_run.py."""
-    raw = copy.deepcopy(gf.load("single_stage_spur").raw)
-    raw.setdefault("disks", []).append({"shaft": "input", "node": 0, "mass": "30 kg",
-                                        "diametral_inertia": "1.5 kg*m^2", "polar_inertia": "3 kg*m^2"})
-    raw["operation"]["gyroscopic"] = gyroscopic
-    if unbalance:
-        raw["excitations"] = [{"model": "unbalance", "shaft": "input", "node": 0, "amount": "1e-3 kg*m",
-                               "phase": "0 deg"}]
-    return gf.load(raw)
 
 
 def test_default_basis_keeps_the_heavy_disk_whirl_pair():
@@ -48,13 +41,13 @@ def test_default_basis_keeps_the_heavy_disk_whirl_pair():
     The default basis (40 strain-energy modes + automatic partners: 1 mode added) reproduces both to
     2.9e-4 / 9.8e-5 (measured); without partners the backward whirl is 66 % off (no split)."""
     m = heavy_disk()
-    full = _whirl_frequencies(reduced_system(m, reduced=False), SPEED)
+    full = reduced_whirl_frequencies(reduced_system(m, reduced=False), SPEED)
     target = full[(full > 100) & (full < 410)]
     np.testing.assert_allclose(target, [108.40, 402.09], rtol=1e-3)  # the session-4 values
     auto = reduced_system(m)
     none = reduced_system(m, gyroscopic_partners="none")
     assert 1 <= auto.basis.shape[1] - none.basis.shape[1] <= 4  # measured 1
-    w_auto, w_none = _whirl_frequencies(auto, SPEED), _whirl_frequencies(none, SPEED)
+    w_auto, w_none = reduced_whirl_frequencies(auto, SPEED), reduced_whirl_frequencies(none, SPEED)
     for f in target:
         assert np.abs(w_auto / f - 1).min() < 1e-3
     assert np.abs(w_none / target[0] - 1).min() > 0.3
@@ -157,11 +150,11 @@ def test_option_is_validated_and_hashed(tmp_path):
 def test_heavy_disk_all_takes_every_coupled_mode():
     """"all" (ε ≥ 1e-9) keeps the whirl pair to 1e-6 (measured 1.2e-9) with a larger basis."""
     m = heavy_disk()
-    full = _whirl_frequencies(reduced_system(m, reduced=False), SPEED)
+    full = reduced_whirl_frequencies(reduced_system(m, reduced=False), SPEED)
     target = full[(full > 100) & (full < 410)]
     r = reduced_system(m, gyroscopic_partners="all")
     assert r.basis.shape[1] > reduced_system(m).basis.shape[1]
-    w = _whirl_frequencies(r, SPEED)
+    w = reduced_whirl_frequencies(r, SPEED)
     for f in target:
         assert np.abs(w / f - 1).min() < 1e-6
 
@@ -221,10 +214,10 @@ def test_anisotropic_overhung_disk_whirl_against_closed_form():
     m = anisotropic_overhung()
     auto = reduced_system(m)
     assert auto.basis.shape[1] <= 6  # measured 4
-    got = _whirl_frequencies(auto, 1500.0)
+    got = reduced_whirl_frequencies(auto, 1500.0)
     for f in target:
         assert np.abs(got / f - 1).min() < 5e-4
-    none = _whirl_frequencies(reduced_system(m, gyroscopic_partners="none"), 1500.0)
+    none = reduced_whirl_frequencies(reduced_system(m, gyroscopic_partners="none"), 1500.0)
     assert np.abs(none / target[0] - 1).min() > 0.1
 
 

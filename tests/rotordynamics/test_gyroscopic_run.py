@@ -8,8 +8,6 @@ reach Hill's solution of that very problem (the full damping matrix, solved dire
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import pytest
 
@@ -17,21 +15,17 @@ import gearframe as gf
 from gearframe.analysis.reduction import reduced_system
 from gearframe.solvers.hill import hill_response
 from gearframe.system.gyroscopic import system_gyroscopic_matrix
+from gearframe.testing import heavy_disk
 
 SPEED = 1200.0  # rad/s
 
 
 def spur_with_disk(gyroscopic: bool = True) -> gf.Model:
-    raw = copy.deepcopy(gf.load("single_stage_spur").raw)
-    raw.setdefault("disks", []).append({"shaft": "input", "node": 0, "mass": "30 kg",
-                                        "diametral_inertia": "1.5 kg*m^2", "polar_inertia": "3 kg*m^2"})
-    raw["operation"]["gyroscopic"] = gyroscopic
-    # one element per segment (the default before issue 13): the 25 modes selected by mesh strain
-    # energy then hold both planes of the disk's tilt pair; with converged shafts the partner mode
-    # without mesh energy is not selected and Φᵀ G Φ is ~1e-11 of this (reported in issue 13)
-    for s in raw["shafts"]:
-        s["elements_per_segment"] = 1
-    return gf.load(raw)
+    """The heavy overhung disk of gearframe.testing on single_stage_spur, with one element per segment
+    (the default before issue 13): the 25 modes selected by mesh strain energy then hold both planes of
+    the disk's tilt pair; with converged shafts the partner mode without mesh energy is not selected
+    and Φᵀ G Φ is ~1e-11 of this (reported in issue 13)."""
+    return heavy_disk(gyroscopic, elements_per_segment=1)
 
 
 def test_reduced_problem_carries_omega_times_projected_gyroscopic_matrix():

@@ -13,12 +13,14 @@ import numpy as np
 import pytest
 
 import gearframe as gf
+from gearframe.analysis.partners import reduced_whirl_frequencies
 from gearframe.analysis.reduction import reduced_system
 from gearframe.analysis.ritz import load_patterns
 from gearframe.results.postprocess import quasi_static_deviation
 from gearframe.system.gyroscopic import system_gyroscopic_matrix
 from gearframe.system.mean import mean_stiffness, mean_system
 from gearframe.system.modal import modes
+from gearframe.testing import heavy_disk_raw
 
 
 def _dense(A):
@@ -104,11 +106,10 @@ def test_sf_te_against_all_modes_at_several_speeds(spur):
 
 
 def _with_gyroscopic(name: str, gyroscopic: bool, disk: bool = False) -> gf.Model:
+    if disk:  # a heavy overhung disk on the input shaft (gearframe.testing.HEAVY_DISK)
+        return gf.load(heavy_disk_raw(name, gyroscopic=gyroscopic))
     raw = copy.deepcopy(gf.load(name).raw)
     raw["operation"]["gyroscopic"] = gyroscopic
-    if disk:  # a heavy overhung disk on the input shaft (as tests/rotordynamics/test_gyroscopic_run.py)
-        raw.setdefault("disks", []).append({"shaft": "input", "node": 0, "mass": "30 kg",
-                                            "diametral_inertia": "1.5 kg*m^2", "polar_inertia": "3 kg*m^2"})
     return gf.load(raw)
 
 
@@ -122,25 +123,16 @@ def test_projected_gyroscopic_matrix_is_kept(spur):
     assert np.linalg.norm(rv.gyroscopic) > 0.3 * g_full
 
 
-def _whirl_frequencies(r, speed: float) -> np.ndarray:
-    """Undamped frequencies [Hz] of the reduced δ̈ + Ω Φᵀ G Φ δ̇ + diag(ω²) δ = 0 (state-space eigenvalues)."""
-    k = r.problem.stiffness
-    n = k.shape[0]
-    G = np.zeros((n, n)) if r.gyroscopic is None else r.gyroscopic
-    lam = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-k, -speed * G]]))
-    return np.sort(lam.imag[lam.imag > 0]) / (2 * np.pi)
-
-
 def test_heavy_disk_whirl_split_is_kept():
     """The disk's tilt pair (225 Hz at rest) splits into backward/forward whirl 108.4/402.1 Hz at
     1200 rad/s in the all-modes reduction; 40 strain-energy modes keep one plane only (no split),
     with the partners the reduced model reproduces both."""
     m = _with_gyroscopic("single_stage_spur", True, disk=True)
-    full = _whirl_frequencies(reduced_system(m, reduced=False), 1200.0)
+    full = reduced_whirl_frequencies(reduced_system(m, reduced=False), 1200.0)
     target = full[(full > 100) & (full < 410)]
     assert target.size == 2 and target[1] / target[0] > 3.5
-    rv = _whirl_frequencies(reduced_system(m, modes=40, residual_vectors=True), 1200.0)
-    plain = _whirl_frequencies(reduced_system(m, modes=40, gyroscopic_partners="none"), 1200.0)
+    rv = reduced_whirl_frequencies(reduced_system(m, modes=40, residual_vectors=True), 1200.0)
+    plain = reduced_whirl_frequencies(reduced_system(m, modes=40, gyroscopic_partners="none"), 1200.0)
     for f in target:
         assert np.abs(rv / f - 1).min() < 1e-3  # measured < 1e-4
     assert np.abs(plain / target[0] - 1).min() > 0.05  # the backward whirl is missing
