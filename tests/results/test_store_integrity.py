@@ -250,7 +250,7 @@ def test_sigkill_mid_sweep_then_resume_equals_uninterrupted(intact, base, tmp_pa
         child.send_signal(signal.SIGKILL)
         child.wait()
     assert 2 <= done < 6, "the writer was not caught mid-sweep"
-    if (os.cpu_count() or 1) >= 2:  # the writer's environment really differed
+    if len(os.sched_getaffinity(0)) >= 2:  # the writer's environment really differed (OpenBLAS: ≤ cores)
         assert set(json.loads(threads.read_text())) == {2}
     done_mask = store_status(path).values
     check = verify(path)  # chunks the killed writer had not finished are pending, not damage

@@ -22,13 +22,15 @@ from gearframe.system.blas import blas_threads, one_blas_thread
 from gearframe.system.modal import _sparse_modes
 
 SPEEDS = [420.0, 1540.0]
+#: cores this process may use (OpenBLAS runs at most this many threads)
+CORES = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
 def _fresh():
     return gf.load(copy.deepcopy(gf.load("single_stage_spur").raw))  # nothing cached
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: OpenBLAS runs one thread anyway")
+@pytest.mark.skipif(CORES < 2, reason="one core: OpenBLAS runs one thread anyway")
 def test_run_is_bit_equal_with_one_or_two_blas_threads_around_it():
     with threadpool_limits(limits=2, user_api="blas"):
         assert set(blas_threads()) == {2}
