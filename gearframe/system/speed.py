@@ -19,6 +19,8 @@ import dataclasses
 
 import numpy as np
 
+from .blas import one_blas_thread
+
 #: key of the cache that a system shares with its copies at other speeds
 SHARED = "shared_across_speeds"
 
@@ -30,7 +32,8 @@ def shared_memo(system, key, build):
     try:
         return shared[key]
     except KeyError:
-        value = shared[key] = build()
+        with one_blas_thread():  # as System.memo: bit-equal whatever the process's BLAS threads
+            value = shared[key] = build()
         return value
 
 
