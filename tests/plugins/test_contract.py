@@ -27,7 +27,10 @@ from gearframe.plugins import DeviationModel, Param, Solver
 PACKAGE = Path(gf.__file__).resolve().parent
 
 #: the model-file contract's documented defaults (solver ism, stiffness iso6336), where they are defined
-ALLOWED = {("model/schema.py", "ism"), ("model/schema.py", "iso6336")}
+ALLOWED = {("model/schema.py", "ism"), ("model/schema.py", "iso6336"),
+           # gearframe.testing writes reference *model mappings* (data, like a catalog file) for the
+           # tests and benchmarks; no core code path dispatches on these names (#16 s6)
+           ("testing.py", "unbalance"), ("testing.py", "short_journal_bearing")}
 
 
 @pytest.fixture(autouse=True)
