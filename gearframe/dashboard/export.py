@@ -80,7 +80,8 @@ def model_toml(model: Any) -> str:
 
 
 def sf_te_csv(ds: xr.Dataset) -> str:
-    """SF(TE) and SF(te_total) [µm] and the dynamic factor against speed [rad/s, rpm], one column per mesh."""
+    """SF(TE) and SF(te_total) [µm] and the dynamic factor against speed [rad/s, rpm], one column per
+    mesh, then the flag columns (:func:`_flag_columns`)."""
     import numpy as np
     import pandas as pd
 
@@ -90,6 +91,22 @@ def sf_te_csv(ds: xr.Dataset) -> str:
         if "sf_te_total" in ds:
             df[f"SF(te_total) {m} [um]"] = ds.sf_te_total.sel(mesh=m).values * 1e6
         df[f"dynamic factor {m}"] = ds.dynamic_factor.sel(mesh=m).values
-    for name, flag in (("converged", ds.converged), ("stable", ds.stable)):
-        df[name] = flag.values.astype(bool)
-    return df.to_csv(index=False)
+    return _flag_columns(df, ds).to_csv(index=False)
+
+
+def _flag_columns(df: Any, ds: xr.Dataset) -> Any:
+    """The per-speed flags next to the values (issue 16, session 6): the values are written as the
+    dataset holds them, also at non-converged speeds (the last iterates, drawn only as × on the
+    plots), so a reader needs ``converged`` to tell a solution from an iterate. Flags over speed:
+    ``converged``, ``stable``, ``stability known``, ``solved again`` (``solver_fallback``); over
+    speed and mesh: ``contact loss <mesh>``, ``total contact loss <mesh>``."""
+    columns = {"converged": "converged", "stable": "stable", "stability_known": "stability known",
+               "solver_fallback": "solved again"}
+    for var, name in columns.items():
+        if var in ds:
+            df[name] = ds[var].values.astype(bool)
+    for var, name in (("contact_loss", "contact loss"), ("total_contact_loss", "total contact loss")):
+        if var in ds:
+            for m in ds.mesh.values:
+                df[f"{name} {m}"] = ds[var].sel(mesh=m).values.astype(bool)
+    return df

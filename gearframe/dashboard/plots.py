@@ -26,13 +26,13 @@ import xarray as xr
 from ..results import postprocess as pp
 from ..results.model_plots import PALETTE, UM, _color, layout_sketch, model_tables, pitch_radius
 from .modelviews import RPM, campbell, mesh_report_table, modal_table, mode_shape, quasi_static, speed_factor
-from .runs import flagged_speeds
+from .runs import fallback_speeds, flagged_speeds, solution_masks
 
 __all__ = [
     "PALETTE", "model_tables", "layout_sketch", "quasi_static", "modal_table", "mode_shape", "sf_te",
     "dynamic_factor", "dte_trace", "spectrum", "waterfall", "order_labels", "nearest_speed", "pitch_radius",
     "mesh_report_table", "campbell", "difference", "speed_factor", "RPM", "MARKERS", "spectrum_lines",
-    "spectrum_xlabel", "speed_text",
+    "spectrum_xlabel", "speed_text", "solution_curve", "unstable_stretches",
 ]
 
 
@@ -51,9 +51,9 @@ def _readable_ticks(plot: Any, element: Any) -> None:
 _KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False,
            hooks=[_readable_ticks])
 
-#: marker of each flagged condition on the speed curves
+#: marker of each flagged condition on the speed curves (◆ "solved again": ``solver_fallback(speed)``)
 MARKERS = {"contact loss": ("triangle", "#D55E00"), "unstable": ("square", "#CC0000"),
-           "not converged": ("x", "#000000")}
+           "not converged": ("x", "#000000"), "solved again": ("diamond", "#7B2CBF")}
 
 # --------------------------------------------------------------------------- sweep
 
@@ -62,30 +62,78 @@ def _run_label(ds: xr.Dataset, fallback: str) -> str:
     return str(ds.attrs.get("label", fallback)).split(",")[0]
 
 
+def solution_curve(ds: xr.Dataset, var: str, mesh: Any, scale: float = 1.0) -> np.ndarray:
+    """``var`` of ``mesh`` over speed × ``scale``, NaN where the solver did not converge: a curve
+    drawn from it has a gap there (the iterates are not a solution; the × marks them)."""
+    solved, _ = solution_masks(ds)
+    return np.where(solved, ds[var].sel(mesh=mesh).values * scale, np.nan)
+
+
+def unstable_stretches(x: np.ndarray, y: np.ndarray, solved: np.ndarray,
+                       unstable: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The dashed part of a speed curve: each run of unstable speeds with its solved neighbours
+    (where the stability changes, somewhere in between), runs apart by a NaN point (a break)."""
+    xs: list[float] = []
+    ys: list[float] = []
+    k, n = 0, x.size
+    while k < n:
+        if not unstable[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < n and unstable[j + 1]:
+            j += 1
+        lo = k - 1 if k > 0 and solved[k - 1] else k
+        hi = j + 1 if j + 1 < n and solved[j + 1] else j
+        if xs:
+            xs.append(0.5 * (xs[-1] + x[lo]))
+            ys.append(np.nan)
+        xs.extend(x[lo:hi + 1])
+        ys.extend(y[lo:hi + 1])
+        k = j + 1
+    return np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+
+
+def _flag_marks(ds: xr.Dataset, var: str, scale: float, f: float, xd: str, yd: str) -> list[hv.Scatter]:
+    """One marker per flagged speed at the top of the meshes' values there (the dataset's values:
+    a non-converged speed's last iterate too), each kind its own shape and colour."""
+    yall = ds[var].values * scale
+    again, how = fallback_speeds(ds)
+    kinds = [(name, name, sp) for name, sp in flagged_speeds(ds).items()]
+    out = []
+    for key, label, speeds in [*kinds, ("solved again", f"solved again ({how})", again)]:
+        if speeds.size:
+            idx = np.searchsorted(ds.speed.values, speeds)
+            ymax = np.nanmax(yall[idx].reshape(idx.size, -1), axis=1)
+            marker, color = MARKERS[key]
+            out.append(hv.Scatter((speeds * f, ymax), xd, yd, label=label).opts(
+                marker=marker, color=color, size=11, fill_alpha=0.2, line_width=2))  # an x visible on a curve
+    return out
+
+
 def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Dataset], ylabel: str, title: str,
               selected: float | None = None, speed_unit: str = "rad/s", dim: str = "") -> hv.Overlay:
+    """Speed curves: solid through the stable solutions, dashed through unstable ones, a gap at
+    non-converged speeds; earlier runs dashed/dotted (gaps alike); flagged speeds marked."""
     f = speed_factor(speed_unit)
     xd, yd = "sf_speed", dim or var
     els: list[Any] = []
     sp = ds.speed.values * f
+    solved, unstable = solution_masks(ds)
     for i, mesh in enumerate(ds.mesh.values):
-        y = ds[var].sel(mesh=mesh).values * scale
-        els.append(hv.Curve((sp, y), xd, yd, label=str(mesh)).opts(color=_color(i), line_width=2,
-                                                                     tools=["hover", "tap"]))
+        y = solution_curve(ds, var, mesh, scale)
+        els.append(hv.Curve((sp, np.where(unstable, np.nan, y)), xd, yd, label=str(mesh)).opts(
+            color=_color(i), line_width=2, tools=["hover", "tap"]))
         els.append(hv.Scatter((sp, y), xd, yd).opts(color=_color(i), size=4))
+        if unstable.any():
+            els.append(hv.Curve(unstable_stretches(sp, y, solved, unstable), xd, yd).opts(
+                color=_color(i), line_width=2, line_dash="dashed"))
         for k, o in enumerate(others):
             if var in o and mesh in o.mesh.values:
-                els.append(hv.Curve((o.speed.values * f, o[var].sel(mesh=mesh).values * scale), xd, yd,
+                els.append(hv.Curve((o.speed.values * f, solution_curve(o, var, mesh, scale)), xd, yd,
                                     label=f"{mesh} {_run_label(o, f'run {k + 1}')}").opts(
                     color=_color(i), line_dash=["dashed", "dotted", "dashdot"][k % 3], alpha=0.75))
-    yall = ds[var].values * scale
-    for name, speeds in flagged_speeds(ds).items():
-        if speeds.size:
-            idx = np.searchsorted(ds.speed.values, speeds)
-            ymax = np.nanmax(yall[idx].reshape(idx.size, -1), axis=1)
-            marker, color = MARKERS[name]
-            els.append(hv.Scatter((speeds * f, ymax), xd, yd, label=name).opts(
-                marker=marker, color=color, size=11, fill_alpha=0.2, line_width=2))  # an x visible on a curve
+    els.extend(_flag_marks(ds, var, scale, f, xd, yd))
     if selected is not None:
         els.append(hv.VLine(float(selected) * f).opts(color="red", line_dash="dotted", line_width=2))
     return hv.Overlay(els).opts(title=title, min_height=300, xlabel=f"driver speed [{speed_unit}]",
@@ -117,15 +165,16 @@ def _others(reference: Any) -> list[xr.Dataset]:
 
 def difference(ds: xr.Dataset, others: Sequence[xr.Dataset], speed_unit: str = "rad/s") -> hv.Overlay:
     """SF(TE) of the latest run minus each compared run [µm] (compared runs interpolated onto the
-    latest run's speeds), one curve per mesh and run."""
+    latest run's speeds), one curve per mesh and run; a gap where either run did not converge
+    (at the speed, or next to it for an interpolated value)."""
     f = speed_factor(speed_unit)
     els: list[Any] = [hv.HLine(0.0).opts(color="gray", line_width=1)]
     for k, o in enumerate(others):
         for i, mesh in enumerate(ds.mesh.values):
             if mesh not in o.mesh.values:
                 continue
-            base = np.interp(ds.speed.values, o.speed.values, o.sf_te.sel(mesh=mesh).values)
-            d = (ds.sf_te.sel(mesh=mesh).values - base) * UM
+            base = np.interp(ds.speed.values, o.speed.values, solution_curve(o, "sf_te", mesh))
+            d = (solution_curve(ds, "sf_te", mesh) - base) * UM  # NaN where either run has no solution
             els.append(hv.Curve((ds.speed.values * f, d), "diff_speed", "diff_sf",
                                 label=f"{mesh}: latest − {_run_label(o, f'run {k + 1}')}").opts(
                 color=_color(i), line_dash=["solid", "dashed", "dotted"][k % 3]))

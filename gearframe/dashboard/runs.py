@@ -19,7 +19,7 @@ from ..model.options import LINEARISATIONS
 from .pool import SweepJob
 from .runner import run_in_chunks
 
-__all__ = ["RunState", "flagged_speeds", "status_flags", "page_poster", "MAX_SPEEDS", "MAX_SPEED"]
+__all__ = ["RunState", "flagged_speeds", "fallback_speeds", "solution_masks", "status_flags", "page_poster", "MAX_SPEEDS", "MAX_SPEED"]
 
 MAX_SPEEDS = 500  #: most speeds of one sweep
 MAX_SPEED = 50_000.0  #: highest driver speed accepted [rad/s]
@@ -48,14 +48,37 @@ def flagged_speeds(ds: xr.Dataset) -> dict[str, np.ndarray]:
             "not converged": sp[~ds.converged.values.astype(bool)]}
 
 
+def fallback_speeds(ds: xr.Dataset) -> tuple[np.ndarray, str]:
+    """Speeds [rad/s] the solver solved again another way (``solver_fallback(speed)``) and how
+    (the ``solver_fallback`` attr); no speeds for a dataset without the variable."""
+    if "solver_fallback" not in ds:
+        return ds.speed.values[:0], ""
+    again = ds.solver_fallback.values.astype(bool)
+    return ds.speed.values[again], str(ds.attrs.get("solver_fallback", "another method"))
+
+
+def solution_masks(ds: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
+    """``(solved, unstable)`` over speed, for drawing the speed curves (issue 16, session 6).
+
+    ``solved``: the solver converged (the ISM: R_α < ε, eq. 29), so the values are a periodic
+    solution; at the other speeds they are the last iterates, not a solution, and the curves leave a gap.
+    ``unstable``: solved and Floquet-unstable where the solver could tell (``stability_known``):
+    a solution of the periodic problem that is not observed, drawn dashed. Speeds whose stability
+    is unknown (e.g. Newmark's contact path, which lands on an attracting, i.e. observed, orbit)
+    count as stable."""
+    solved = ds.converged.values.astype(bool)
+    known = ds.stability_known.values.astype(bool) if "stability_known" in ds else np.ones_like(solved)
+    return solved, solved & known & ~ds.stable.values.astype(bool)
+
+
 def status_flags(ds: xr.Dataset) -> list[str]:
     """The status's list of flagged speeds, one item per kind (issue 16): contact loss, unstable,
-    not converged (each marked on the speed curves) and the speeds the solver solved again another
-    way (``solver_fallback(speed)``: converged, so not marked)."""
+    not converged and the speeds the solver solved again another way (``solver_fallback(speed)``),
+    each marked on the speed curves."""
     out = [f"{name} at {_list(sp)}" for name, sp in flagged_speeds(ds).items() if sp.size]
-    if "solver_fallback" in ds and ds.solver_fallback.values.any():
-        how = ds.attrs.get("solver_fallback", "another method")
-        out.append(f"solved again with {how} at {_list(ds.speed.values[ds.solver_fallback.values.astype(bool)])}")
+    again, how = fallback_speeds(ds)
+    if again.size:
+        out.append(f"solved again with {how} at {_list(again)}")
     return out
 
 
