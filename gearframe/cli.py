@@ -171,6 +171,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
     from .results.tables import run_summary
 
     print(run_summary(ds))
+    _print_flags(ds, a.speed, m)
     if a.out:
         _save(ds, a.out)
     return 0
@@ -182,9 +183,22 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
 
     m = load(a.file)
     speeds = parse_speeds(a.speed) if a.speed else None
-    sweep_report(m, speeds, out=a.out, solver=a.solver, scheduler=a.scheduler, plots=a.plots,
-                 progress=not a.no_progress, modes=a.modes)
+    ds = sweep_report(m, speeds, out=a.out, solver=a.solver, scheduler=a.scheduler, plots=a.plots,
+                      progress=not a.no_progress, modes=a.modes)
+    _print_flags(ds, a.speed, m)
     return 0
+
+
+def _print_flags(ds: Any, speed_text: str | None, model: Any) -> None:
+    """One line per flagged kind (contact loss, total contact loss, unstable, not converged, solved
+    again), speeds in the unit of ``--speed`` (else of the model's operation.speed); the exit code
+    stays 0: the flags are results, and they are in the dataset and the store."""
+    from .analysis.run_flags import flag_lines
+    from .units import speed_unit_of
+
+    start = model.raw.get("operation", {}).get("speed", {}).get("start") if isinstance(model.raw, dict) else None
+    for line in flag_lines(ds, speed_unit_of(speed_text if speed_text else start)):
+        print(line)
 
 
 def _cmd_verify(a: argparse.Namespace) -> int:

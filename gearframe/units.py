@@ -223,6 +223,21 @@ def parse_speed(value: Any, path: str = "speed") -> float:
                      f"pint quantity), got {type(value).__name__}", path)
 
 
+_LEADING_NUMBER = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*")
+
+
+def speed_unit_of(text: Any) -> str:
+    """The unit a user wrote speeds in: the first unit of ``'3000 rpm'``, ``'100 rpm:900 rpm:9'``
+    or ``'10,20 rad/s'``; ``'rad/s'`` for bare numbers (gearframe's convention) or a non-string."""
+    if not isinstance(text, str):
+        return "rad/s"
+    for part in re.split(r"[:,]", text):
+        unit = _LEADING_NUMBER.sub("", part, count=1).strip() if _LEADING_NUMBER.match(part) else ""
+        if unit:
+            return unit
+    return "rad/s"
+
+
 def speed_array(value: Any, path: str = "speed") -> np.ndarray:
     """A 1-D array of rotational speeds [rad/s]: a scalar, a list or 1-D array (numbers, strings or
     quantities) or a pint quantity array. Same unit rule as :func:`parse_speed`."""

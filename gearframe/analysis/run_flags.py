@@ -6,6 +6,8 @@ attrs ``solver_fallback`` (how the solver solved those speeds again) and
 ``solver_fallback_speeds`` (where, rad/s) are a summary of ``solver_fallback(speed)``: this
 module derives them once the flags are computed, for ``gf.run``, for a chunked or distributed
 ``gf.sweep`` and for a sweep store, so that all of them say the same thing.
+
+:func:`flag_lines` is the text ``gearframe run`` and ``gearframe sweep`` print (session 6).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-__all__ = ["FALLBACK_ATTRS", "fallback_attrs", "set_fallback_attrs", "fallback_method"]
+__all__ = ["FALLBACK_ATTRS", "fallback_attrs", "set_fallback_attrs", "fallback_method", "flag_speeds", "flag_lines"]
 
 #: the attrs this module owns (absent when no speed fell back)
 FALLBACK_ATTRS = ("solver_fallback", "solver_fallback_speeds")
@@ -60,3 +62,51 @@ def set_fallback_attrs(ds: xr.Dataset, method: str | None = None) -> xr.Dataset:
         ds.attrs.pop(k, None)
     ds.attrs.update(fallback_attrs(ds.speed.values, flags, method))
     return ds
+
+
+def _over_speed(ds: xr.Dataset, var: str) -> tuple[np.ndarray, list[str]]:
+    """``var`` as one bool per speed (any over the other dimensions: meshes, a sweep's parameter
+    points) and the meshes where it is set (none for a variable without ``mesh``)."""
+    da = ds[var].astype(bool)
+    v = da.transpose(..., "speed").values.reshape(-1, ds.sizes["speed"]).any(axis=0)
+    meshes = [str(m) for m in da.mesh.values if bool(da.sel(mesh=m).any())] if "mesh" in da.dims else []
+    return v, meshes
+
+
+def flag_speeds(ds: xr.Dataset) -> dict[str, tuple[np.ndarray, list[str]]]:
+    """``{kind: (speeds [rad/s], meshes)}`` of every flag kind set at one speed at least: contact
+    loss (some cells, ``contact_loss``), total contact loss (tooth separation), unstable (Floquet,
+    where the stability is known), not converged, solved again (``solver_fallback``)."""
+    sp = np.asarray(ds.speed.values, dtype=float)
+    kinds: dict[str, tuple[np.ndarray, list[str]]] = {}
+    for kind, var in (("contact loss", "contact_loss"), ("total contact loss", "total_contact_loss")):
+        if var in ds:
+            kinds[kind] = _over_speed(ds, var)
+    if "stable" in ds:
+        unstable = ~ds.stable.astype(bool)
+        if "stability_known" in ds:
+            unstable = unstable & ds.stability_known.astype(bool)
+        kinds["unstable"] = _over_speed(unstable.to_dataset(name="u"), "u")
+    if "converged" in ds:
+        kinds["not converged"] = _over_speed((~ds.converged.astype(bool)).to_dataset(name="n"), "n")
+    if "solver_fallback" in ds:
+        kinds["solved again"] = _over_speed(ds, "solver_fallback")
+    return {k: (sp[mask], meshes) for k, (mask, meshes) in kinds.items() if mask.any()}
+
+
+def flag_lines(ds: xr.Dataset, unit: str = "rad/s") -> list[str]:
+    """One line per flag kind set (none when no speed is flagged), speeds in ``unit`` (a speed unit
+    such as ``rpm``, as the user gave the speeds) to 6 significant digits, e.g.
+    ``flagged: unstable at 1400, 1450 rad/s``."""
+    from ..units import parse_speed
+
+    per = parse_speed(f"1 {unit}", "speed unit")  # rad/s in one ``unit``
+    out = []
+    for kind, (speeds, meshes) in flag_speeds(ds).items():
+        how = ""
+        if kind == "solved again":
+            how = " with " + str(ds.attrs.get("solver_fallback") or fallback_method(str(ds.attrs.get("solver", ""))))
+        where = f" (mesh {', '.join(meshes)})" if meshes else ""
+        text = ", ".join(f"{s / per:.6g}" for s in speeds)
+        out.append(f"flagged: {kind}{how} at {text} {unit}{where}")
+    return out
