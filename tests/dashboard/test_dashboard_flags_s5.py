@@ -108,14 +108,17 @@ def test_each_kind_has_its_own_shape_colour_and_legend_entry(strict):
     assert drawn["not converged"] == ("x", "#000000")
     shapes = {m for m, _ in plots.MARKERS.values()}
     colours = {c.lower() for _, c in plots.MARKERS.values()}
-    assert len(shapes) == len(colours) == len(plots.MARKERS) == 3  # contact loss: triangle, orange
+    assert len(shapes) == len(colours) == len(plots.MARKERS) == 4  # contact loss ▲ orange, solved again ◆ purple (s6)
 
 
 @pytest.mark.slow
-def test_default_fallback_is_listed_not_marked():
+def test_default_fallback_is_listed_and_marked_as_solved_again():
+    """Listed in the status; on the curves ◆ "solved again (…)" (session 6), not × (they converged)."""
     ex, ref = ran_explorer("anderson"), same_run("anderson")
     np.testing.assert_array_equal(ref.attrs["solver_fallback_speeds"], LATE)
     assert bool(ex.result.converged.all())
     assert "solved again with acceleration='anderson' at 1550, 1600 rad/s" in ex.status, ex.status
     assert "unstable at 1400, 1450 rad/s" in ex.status and "not converged" not in ex.status
     assert not _marks(ex.sf_te_plot(), "not converged")
+    (again,) = _marks(ex.sf_te_plot(), "solved again (acceleration='anderson')")
+    np.testing.assert_array_equal(again.dimension_values(0), LATE)
