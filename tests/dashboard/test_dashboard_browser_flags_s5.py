@@ -6,10 +6,15 @@ The setting (tests/dashboard/test_dashboard_flags_s5.py): the single-stage spur 
 ``[solver] max_iterations = 12`` and ``fallback = "none"``; 1300…1600 rad/s, 7 speeds, 20 modes,
 modal damping 0.01 typed in the Sweep tab. gf.run: unstable at 1400, 1450 rad/s, not converged at
 1550, 1600 rad/s, no contact loss.
+
+Session 6: the drawn lines have a gap at the × (non-converged) and ■ (unstable) speeds, and the
+one dashed line spans the unstable speeds with their converged neighbours (Bokeh's data sources
+in the page).
 """
 
 from __future__ import annotations
 
+import json
 import time
 
 import numpy as np
@@ -61,7 +66,46 @@ def test_instability_and_non_convergence_marked_and_listed_in_the_browser(browse
             (ys,) = _legend_column(pg, name, "sf_te")  # the SF(DTE) plot: marker at the curves' top
             np.testing.assert_allclose(ys, ref.sf_te.sel(speed=speeds).max("mesh").values * 1e6, rtol=1e-9)
         assert _legend_column(pg, "contact loss", "sf_speed") == []
+        _assert_line_gaps(pg, ref, unstable, late)  # session 6
         pg.screenshot(path=str(shots / "dashboard-flags.png"), full_page=True)
         _clean(pg)
     finally:
         pg.close()
+
+
+_LINES = """(column) => { const out = [];
+    for (const d of window.Bokeh.documents) for (const m of d.all_models) {
+        if (m.type !== "GlyphRenderer" && m.constructor.name !== "GlyphRenderer") continue;
+        const g = m.glyph;
+        if (!g || (g.type !== "Line" && g.constructor.name !== "Line")) continue;
+        const data = m.data_source.data, v = data instanceof Map ? data.get(column) : data[column];
+        const x = data instanceof Map ? data.get("sf_speed") : data["sf_speed"];
+        if (v && x && v.length) out.push([JSON.stringify(g.line_dash), Array.from(x), Array.from(v)]); }
+    return out; }"""
+
+
+def _dashed_pattern(text: str) -> bool:
+    """Whether a BokehJS ``line_dash`` (JSON: ``[6]``, ``{"value": [6]}``, ``"dashed"``) draws dashes."""
+    dash = json.loads(text) if text else None
+    dash = dash.get("value") if isinstance(dash, dict) else dash
+    return bool(dash) and dash != "solid"
+
+
+def _assert_line_gaps(pg, ref, unstable, late) -> None:
+    """The SF(DTE) line of the mesh (legend entry 'stage1') is NaN at exactly the unstable and
+    non-converged speeds and equals gf.run elsewhere; the dashed line covers the unstable stretch."""
+    (line,) = _legend_column(pg, "stage1", "sf_te")
+    (xs,) = _legend_column(pg, "stage1", "sf_speed")[:1]
+    line, xs = np.asarray(line, dtype=float), np.asarray(xs, dtype=float)
+    np.testing.assert_allclose(xs, ref.speed.values, rtol=1e-12)
+    gap = np.isin(ref.speed.values, np.r_[unstable, late])
+    np.testing.assert_array_equal(np.isnan(line), gap)
+    np.testing.assert_allclose(line[~gap], ref.sf_te.isel(mesh=0).values[~gap] * 1e6, rtol=1e-9)
+    lines = pg.evaluate(_LINES, "sf_te")  # every line glyph with data of the SF(DTE) plot, its dash pattern
+    dashed = [(x, y) for dash, x, y in lines if _dashed_pattern(dash)]
+    assert len(dashed) == 1, lines
+    x, y = (np.asarray(v, dtype=float) for v in dashed[0])
+    sp = ref.speed.values
+    lo, hi = np.searchsorted(sp, unstable.min()) - 1, np.searchsorted(sp, unstable.max()) + 1
+    np.testing.assert_allclose(x, sp[lo:hi + 1], rtol=1e-12)  # 1350 … 1500 rad/s: one stretch
+    np.testing.assert_allclose(y, ref.sf_te.isel(mesh=0).values[lo:hi + 1] * 1e6, rtol=1e-9)
