@@ -298,6 +298,8 @@ class RunState(param.Parameterized):
         ds.attrs["damping"] = opts["damping"]
         ds.attrs["label"] = label
         mesh0 = ds.sf_te.isel(mesh=0).values
+        solved, _ = solution_masks(ds)
+        mesh0 = np.where(solved, mesh0, np.nan) if solved.any() else mesh0  # the peak of the solutions
         sel = float(ds.speed.values[int(np.nanargmax(mesh0))]) if np.isfinite(mesh0).any() else None
         flags = status_flags(ds)
         with param.parameterized.batch_call_watchers(self):

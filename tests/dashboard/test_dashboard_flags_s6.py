@@ -190,3 +190,15 @@ def test_csv_keeps_the_values_and_every_flag(runs):
     assert not df["contact loss stage1"].any() and not df["total contact loss stage1"].any()
     df2 = pd.read_csv(io.StringIO(export.sf_te_csv(again)))
     np.testing.assert_array_equal(df2.loc[df2["solved again"], "speed [rad/s]"], LATE)
+
+
+def test_first_selected_speed_is_the_peak_of_the_solutions():
+    """After a run the page selects the SF(TE) peak among converged speeds, not a non-converged
+    iterate (1600 rad/s holds the largest value, 14.6 µm, but is no solution)."""
+    from .test_dashboard_flags_s5 import ran_explorer
+
+    ex = ran_explorer("none")
+    ds = ex.result
+    assert float(ds.sf_te.isel(mesh=0).idxmax("speed")) == 1600.0
+    ok = ds.sf_te.isel(mesh=0).where(ds.converged)
+    assert ex.selected_speed == float(ok.idxmax("speed")) == 1350.0
