@@ -228,12 +228,18 @@ _LEADING_NUMBER = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*"
 
 def speed_unit_of(text: Any) -> str:
     """The unit a user wrote speeds in: the first unit of ``'3000 rpm'``, ``'100 rpm:900 rpm:9'``
-    or ``'10,20 rad/s'``; ``'rad/s'`` for bare numbers (gearframe's convention) or a non-string."""
+    or ``'10,20 rad/s'``; ``'rad/s'`` for bare numbers (gearframe's convention), a non-string or
+    anything that is not one plain speed unit (``'100*2 rpm'``: no unit to print speeds in)."""
     if not isinstance(text, str):
         return "rad/s"
     for part in re.split(r"[:,]", text):
         unit = _LEADING_NUMBER.sub("", part, count=1).strip() if _LEADING_NUMBER.match(part) else ""
         if unit:
+            try:
+                ureg.Unit(_REV.sub("revolution", unit))  # a unit expression alone, no number or operator
+                parse_speed(f"1 {unit}")
+            except Exception:
+                return "rad/s"
             return unit
     return "rad/s"
 

@@ -91,6 +91,8 @@ def test_speed_unit_of_what_the_user_typed():
     assert speed_unit_of("3e3 rpm") == "rpm"
     assert speed_unit_of("10 rad/s") == "rad/s"
     assert speed_unit_of(None) == "rad/s" and speed_unit_of(12.0) == "rad/s"
+    assert speed_unit_of("100*2 rpm") == "rad/s"  # not a plain unit: the speeds are printed in rad/s
+    assert speed_unit_of("100 Hz") == "rad/s"  # refused as a speed unit (ambiguous)
 
 
 def test_flag_lines_union_over_a_sweeps_parameter_points():
