@@ -79,10 +79,15 @@ def _points(da: xr.DataArray, keep: tuple[str, ...]):
 
 def sf_te_plot(ds: xr.Dataset, mesh: Any = None, *, peaks: xr.Dataset | None = None, variable: str = "sf_te",
                width: int = 760, height: int = 380):
-    """SF(TE) [µm] against speed [rad/s], one curve per mesh and parameter point; optional peak markers."""
+    """SF(TE) [µm] against speed [rad/s], one curve per mesh and parameter point; optional peak markers.
+
+    The curve has a gap at speeds whose ``converged`` flag is False (an iterate is not a solution).
+    """
     hv = _hv()
     D = _dims(hv)
     da = ds[variable]
+    if "converged" in ds and "speed" in ds["converged"].dims:
+        da = da.where(ds["converged"].astype(bool)).assign_attrs(da.attrs)
     if mesh is not None:
         da = pp._mesh(da, mesh)
     scale = _UM if da.attrs.get("units") == "m" else 1.0

@@ -182,7 +182,9 @@ def find_critical_speeds(ds: xr.Dataset | xr.DataArray, variable: str = "sf_te",
     A peak (scipy.signal.find_peaks) must stand out by ``prominence`` × the
     curve's maximum; at most ``max_peaks`` (the highest) are kept, sorted by
     speed; ``refine`` moves each to the vertex of the parabola through its
-    three samples. Returns ``critical_speed(..., peak)`` [rad/s],
+    three samples. Speeds where a Dataset's ``converged`` flag is False are left
+    out: a non-converged iterate is not a solution, so it is never a peak.
+    Returns ``critical_speed(..., peak)`` [rad/s],
     ``amplitude(..., peak)`` (units of the variable) and ``prominence``;
     unused peak slots are NaN. ``n_peaks(...)`` counts the found ones.
     """
@@ -190,6 +192,8 @@ def find_critical_speeds(ds: xr.Dataset | xr.DataArray, variable: str = "sf_te",
     if "speed" not in da.dims:
         raise InputError(f"{da.name!r} has no speed dimension", "variable")
     units = da.attrs.get("units", "dimensionless")
+    if isinstance(ds, xr.Dataset) and "converged" in ds and "speed" in ds["converged"].dims:
+        da = da.where(ds["converged"].astype(bool)).assign_attrs(da.attrs)  # NaN is skipped by _peaks_1d
     x = da["speed"].values.astype(float)
     res = xr.apply_ufunc(
         lambda y: _peaks_1d(x, y, prominence, refine, max_peaks),

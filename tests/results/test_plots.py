@@ -38,3 +38,15 @@ def test_html_offline_and_png(ds, tmp_path):
     assert "Bokeh" in html and len(html) > 100_000
     png = plots.save_png(fig, tmp_path / "sf_te.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5_000
+
+
+def test_sf_te_plot_gaps_at_non_converged_speeds(ds):
+    """The CLI's SF(TE) plot draws no line through a non-converged iterate; converged speeds keep gf.run's values."""
+    flagged = ds.copy()
+    conv = np.ones(ds.sizes["speed"], bool)
+    conv[2] = False
+    flagged["converged"] = ("speed", conv)
+    curve = plots.sf_te_plot(flagged).values()[0]
+    y = curve.dimension_values(1)
+    assert np.isnan(y[2])
+    np.testing.assert_allclose(np.delete(y, 2), np.delete(ds["sf_te"].isel(mesh=0).values * 1e6, 2), rtol=1e-12)

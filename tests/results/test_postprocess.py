@@ -47,6 +47,22 @@ def test_find_critical_speeds_two_peaks_sorted_and_small_ones_ignored():
     assert np.isnan(cs[2:]).all()
 
 
+def test_find_critical_speeds_skips_non_converged_iterates():
+    """A spike at a non-converged speed (an iterate, not a solution) is no critical speed."""
+    speeds = np.linspace(10, 1600, 160)
+    ds = _synthetic(speeds, [(733.3, 2.0e-5, 40.0)])
+    spike = int(np.argmin(np.abs(speeds - 1400.0)))
+    ds["sf_te"][spike, 0] = 5.0e-5  # larger than the true peak
+    assert pp.find_critical_speeds(ds)["n_peaks"].item() == 2  # without the flag it is taken as a peak
+    converged = np.ones(speeds.size, bool)
+    converged[spike] = False
+    ds["converged"] = ("speed", converged)
+    pk = pp.find_critical_speeds(ds)
+    assert pk["n_peaks"].item() == 1
+    np.testing.assert_allclose(pk["critical_speed"].isel(peak=0).item(), 733.3, atol=2.0)
+    np.testing.assert_allclose(pk["amplitude"].isel(peak=0).item(), 2.0e-5, rtol=0.02)
+
+
 @pytest.fixture(scope="module")
 def run_ds():
     return gf.run("single_stage_spur", np.array([250.0, 520.0, 1000.0, 1450.0]))
