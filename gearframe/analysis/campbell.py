@@ -32,7 +32,8 @@ RPM = 60.0 / (2.0 * np.pi)  # rpm per rad/s
 
 
 def campbell(model: Any, speed: Any, *, modes: int = 12, mesh_harmonics: int = 2,
-             shaft_orders: Sequence[float] = (1.0,), strain_energy_threshold: float = 0.0) -> xr.Dataset:
+             shaft_orders: Sequence[float] = (1.0,), strain_energy_threshold: float = 0.0,
+             shapes: bool = False) -> xr.Dataset:
     """Campbell diagram of ``model`` over driver speeds ``speed`` [rad/s or a pint quantity/strings].
 
     Returns a Dataset with ``natural_frequency(speed, mode)`` [Hz], ``whirl(speed, mode)``
@@ -43,6 +44,9 @@ def campbell(model: Any, speed: Any, *, modes: int = 12, mesh_harmonics: int = 2
     ``critical_frequency(line, mode)`` [Hz], ``critical_strain_energy_fraction(line, mode, mesh)``
     and ``significant(line, mode)`` (a crossing whose mode stores at least
     ``strain_energy_threshold`` of its strain energy in the meshes). NaN: no crossing in range.
+    ``shapes=True`` also keeps the complex mode shapes ``shape(speed, mode, dof)`` (largest
+    component 1, eq. G2) with the ``shaft``/``node``/``component`` coordinates of ``dof``, so
+    ``ds.isel(speed=i)`` is a modal dataset of that speed (the dashboard's whirl mode view).
     """
     model = load(model)
     where = f"{model.source}: campbell"
@@ -52,6 +56,8 @@ def campbell(model: Any, speed: Any, *, modes: int = 12, mesh_harmonics: int = 2
     sp = np.unique(sp)
     if not (isinstance(modes, (int, np.integer)) and modes >= 1):
         raise InputError(f"modes must be an integer >= 1, got {modes!r}", "modes")
+    if not isinstance(shapes, (bool, np.bool_)):
+        raise InputError(f"shapes must be true or false, got {shapes!r}", "shapes")
     if not (isinstance(mesh_harmonics, (int, np.integer)) and mesh_harmonics >= 0):
         raise InputError(f"mesh_harmonics must be an integer >= 0, got {mesh_harmonics!r}", "mesh_harmonics")
     try:
@@ -116,8 +122,15 @@ def campbell(model: Any, speed: Any, *, modes: int = 12, mesh_harmonics: int = 2
                "strain_energy_threshold": float(strain_energy_threshold),
                "model_name": model.name, "model_hash": model.content_hash},
     )
+    if shapes:
+        psi = np.array([x.shapes[:, :m].T for x in sm])  # (P, m, n)
+        ds["shape"] = (("speed", "mode", "dof"), psi, unit_attrs(None, "complex mode shape, largest component 1"))
+        ds = ds.assign_coords(system.dofs.coords())
     ds = describe(ds)
     ds["natural_frequency"].attrs["long_name"] = "damped natural frequency of the spinning system (eq. G2)"
+    if shapes:
+        ds["shape"].attrs.update(long_name="complex mode shape at the speed, largest component 1",
+                                 reference="eq. G2 (gearframe.system.whirl)")
     return ds
 
 

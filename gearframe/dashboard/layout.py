@@ -11,7 +11,7 @@ from typing import Any
 import panel as pn
 import param
 
-from . import planetary
+from . import planetary, whirlview
 from .state import ExplorerState
 from .svgexport import BACKENDS, BackendPane
 
@@ -84,6 +84,9 @@ class Views(ExplorerState):
     show_total = param.Boolean(default=True, doc="show SF(te_total) beside SF(DTE)")
     output_backend = param.Selector(default="canvas", objects=list(BACKENDS),
                                     doc="Bokeh drawing of every plot: svg makes each toolbar's save an SVG")
+    whirl_speed = param.Integer(default=0, bounds=(0, None), doc="Campbell speed (index) of the whirl table")
+    whirl_mode = param.Integer(default=None, allow_None=True,
+                               doc="gf.campbell mode drawn by the mode view (None: the Modal table's mode)")
 
     def hv_pane(self, obj: Any = None, **params: Any) -> BackendPane:
         """A HoloViews pane with its own axes, drawn with :attr:`output_backend`."""
@@ -124,7 +127,8 @@ class Views(ExplorerState):
             return pn.pane.Markdown("No model loaded.")
         return self.hv_pane(self.quasi_static_plot(), min_height=720, css_classes=["gf-qs"])
 
-    @param.depends("model", "selected_mode", "speed_unit", "output_backend")
+    @param.depends("model", "selected_mode", "speed_unit", "output_backend", "campbell_ds", "whirl_speed",
+                   "whirl_mode")
     def modal_view(self) -> pn.viewable.Viewable:
         if self.is_planetary():
             return pn.pane.Markdown(planetary.notice("the FE mode view") + " The lumped modes are listed there.")
@@ -136,7 +140,7 @@ class Views(ExplorerState):
         table.param.watch(self._on_mode_pick, "selection")
         return pn.Column(
             pn.Row(pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)",
-                             table, width=560),
+                             table, whirlview.whirl_section(self), width=560),
                    self.mode_layout_view(), sizing_mode="stretch_width"),
             self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
             sizing_mode="stretch_width")
@@ -145,8 +149,14 @@ class Views(ExplorerState):
         """The deformed train of the selected mode with its phase player (modeview.py)."""
         from .modeview import ModeView
 
-        mv = self.mode_view = ModeView(self.modal_ds, int(self.selected_mode), self._system,
-                                       output_backend=self.output_backend)
+        pick = whirlview.whirl_pick(self)
+        if pick is None:
+            mv = ModeView(self.modal_ds, int(self.selected_mode), self._system, output_backend=self.output_backend)
+        else:  # a complex mode of gf.campbell at one of its speeds (whirlview.py)
+            mv = ModeView(self.campbell_ds.isel(speed=pick[0]), pick[1], self._system,
+                          output_backend=self.output_backend,
+                          title=whirlview.whirl_title(self.campbell_ds, *pick, self.speed_unit))
+        self.mode_view = mv
         return pn.Column(
             pn.Row(mv.player, pn.pane.Markdown("side view along", margin=(14, 5, 0, 20)), mv.direction),
             pn.pane.Markdown(mv.caption(), css_classes=["gf-mode-caption"], sizing_mode="stretch_width"),
@@ -155,7 +165,17 @@ class Views(ExplorerState):
 
     def _on_mode_pick(self, event: Any) -> None:
         if event.new:
-            self.selected_mode = int(event.new[0])
+            self.param.update(selected_mode=int(event.new[0]), whirl_mode=None)
+
+    @param.depends("campbell_ds", watch=True)
+    def _new_campbell(self) -> None:
+        """A new Campbell result: its top speed, no whirl mode picked yet."""
+        cb = self.campbell_ds
+        self.param.update(whirl_mode=None, whirl_speed=0 if cb is None else int(cb.speed.size - 1))
+
+    @param.depends("campbell_status")
+    def campbell_status_view(self) -> pn.pane.Markdown:
+        return pn.pane.Markdown(self.campbell_status, css_classes=["gf-campbell-status"])
 
     @param.depends("model", "speed_unit", "speed_range", "campbell_ds", "campbell_status", "output_backend")
     def campbell_view(self) -> pn.viewable.Viewable:

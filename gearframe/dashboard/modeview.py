@@ -109,10 +109,15 @@ class ModeView:
     step, seconds on a loaded machine; ``benchmarks/bench_modeview.py``)."""
 
     def __init__(self, md: Any, mode: int, system: Any, fraction: float = 0.1, direction: str = "x",
-                 output_backend: str = "canvas") -> None:
+                 output_backend: str = "canvas", title: str | None = None, orbits: bool | None = None) -> None:
+        """``md``: a modal dataset (:func:`gearframe.modal`) or one speed of a Campbell dataset with
+        shapes (``gf.campbell(…, shapes=True).isel(speed=i)``); ``title``: the figures' head (default
+        "Mode k (f Hz)"); ``orbits``: draw each shaft node's orbit and its moving position in the end
+        view (default: when the mode whirls, :func:`~gearframe.results.mode_layout.is_whirl`)."""
         from .layout import named
 
         self.layout = ml.mode_layout(md, mode, system, fraction)
+        self.orbits = ml.is_whirl(self.layout) if orbits is None else bool(orbits)
         self.player = named(pn.widgets.DiscretePlayer, "phase φ − φ* [deg]", options=PHASES, value=0,
                             interval=250, loop_policy="loop", show_loop_controls=False, width=320,
                             css_classes=["gf-mode-player"])
@@ -122,7 +127,7 @@ class ModeView:
         from bokeh.models import DataRange1d, Range1d
 
         lay = self.layout
-        head = f"Mode {lay.mode} ({lay.frequency:.1f} Hz)"
+        head = self.head = title or f"Mode {lay.mode} ({lay.frequency:.1f} Hz)"
         self._pad = 1.5 * lay.fraction * lay.size * MM  # the deformed drawing stays inside at every phase
         side = ml.side_view(lay, None, direction)
         self.side_figure = self._figure(f"{head}: side view ({direction}–z)", "axial position z [mm]",
@@ -131,7 +136,7 @@ class ModeView:
                                         y_range=Range1d(*_lim(side, "c", self._pad)))
         self.end_figure = self._figure(f"{head}: end view (x–y), markers turn by s·θz", "x [mm]", "y [mm]",
                                        output_backend, match_aspect=True, css_classes=["gf-mode-end"])
-        end = ml.end_view(lay, None)
+        end = {**ml.end_view(lay, None), **ml.nodes_view(lay, None)}
         (x0, x1), (y0, y1) = _lim(end, "x", self._pad), _lim(end, "y", self._pad)
         frame = self.end_figure.line([x0, x1, x1, x0], [y0, y0, y1, y1], alpha=0.0)  # fixes the ranges
         self.end_figure.x_range, self.end_figure.y_range = (DataRange1d(renderers=[frame], range_padding=0.0)
@@ -159,7 +164,8 @@ class ModeView:
         """The drawn phase φ = φ* + step [rad]."""
         return self.layout.phase_max + float(np.radians(step_deg))
 
-    def _put(self, fig: Any, part: str, cols: dict[str, np.ndarray], build: bool, **style: Any) -> None:
+    def _put(self, fig: Any, part: str, cols: dict[str, np.ndarray], build: bool, glyph: str = "line",
+             **style: Any) -> None:
         from bokeh.models import ColumnDataSource
 
         data = {k: np.asarray(v, float) * MM for k, v in cols.items()}
@@ -167,7 +173,7 @@ class ModeView:
         if build:
             self.sources[id(fig), part] = src = ColumnDataSource(data)
             x, y = list(cols)
-            fig.line(x, y, source=src, **style)
+            getattr(fig, glyph)(x, y, source=src, **style)
         else:
             self.sources[id(fig), part].data = data
 
@@ -198,6 +204,20 @@ class ModeView:
                 self._put(self.end_figure, f"{part} marker", {"modeview_ex": d["marker_x"],
                                                                 "modeview_ey": d["marker_y"]}, build,
                           color=c, line_width=3)
+        if self.orbits:
+            self._draw_orbits(build)
+
+    def _draw_orbits(self, build: bool) -> None:
+        """Each shaft node's orbit (thin, fixed) and the nodes' positions at the phase (dots)."""
+        colors = _shaft_colors(self.layout)
+        if build:
+            for key, d in ml.orbits(self.layout).items():
+                shaft = key.split(" ")[2]
+                self._put(self.end_figure, key, {"modeview_ex": d["x"], "modeview_ey": d["y"]}, True,
+                          color=colors[shaft], line_width=1, alpha=0.6)
+        for key, d in ml.nodes_view(self.layout, self.phase(self.player.value)).items():
+            self._put(self.end_figure, key, {"modeview_ex": d["x"], "modeview_ey": d["y"]}, build, glyph="scatter",
+                      color=colors[key.split(" ", 2)[2]], size=6)
 
     def _step(self) -> None:
         """The deformed glyphs at the player's phase (only their sources change)."""
@@ -209,6 +229,8 @@ class ModeView:
             if "marker_x" in d:
                 self._put(self.end_figure, f"{key} marker", {"modeview_ex": d["marker_x"],
                                                               "modeview_ey": d["marker_y"]}, False)
+        if self.orbits:
+            self._draw_orbits(False)
 
     def _turn(self) -> None:
         """The side view along the other direction (undeformed and deformed sources, axis label)."""
@@ -221,7 +243,8 @@ class ModeView:
 
     def caption(self) -> str:
         lay = self.layout
-        return (f"Deformed train of mode {lay.mode} ({lay.frequency:.1f} Hz): grey undeformed, colour deformed; "
+        orbit = "; thin lines: each node's orbit over a cycle, dots: the nodes now" if self.orbits else ""
+        return (f"Deformed train of {self.head[0].lower()}{self.head[1:]}: grey undeformed, colour deformed{orbit}; "
                 f"the largest displacement is {100 * lay.fraction:g} % of the layout size "
                 f"({lay.size * MM:.0f} mm), scale s = {lay.scale * MM:.4g} mm per unit of the mode; "
                 f"φ* = {np.degrees(lay.phase_max):.1f}°.")

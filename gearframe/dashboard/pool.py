@@ -159,7 +159,8 @@ class SweepJob:
 
 
 def campbell_job(model: Any, speeds: np.ndarray, modes: int) -> xr.Dataset:
-    """``gf.campbell(model, speeds, modes=modes)`` (speed-dependent modes: what a worker runs)."""
+    """``gf.campbell(model, speeds, modes=modes, shapes=True)`` (speed-dependent modes with their
+    shapes for the whirl mode view: what a worker runs)."""
     from ..analysis.campbell import campbell
 
-    return campbell(model, speeds, modes=modes)
+    return campbell(model, speeds, modes=modes, shapes=True)

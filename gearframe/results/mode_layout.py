@@ -23,6 +23,10 @@ the same scale as the translations (a torsional mode shows as markers turning by
 
 The phase of largest amplitude φ* maximises ‖Re(ψ e^{iφ})‖²; with S = Σ ψ_k²
 (no conjugate) ‖Re(ψ e^{iφ})‖² = (‖ψ‖² + Re(S e^{2iφ}))/2, so φ* = −arg(S)/2 (0 for a real mode).
+Orbits (:func:`orbits`, :func:`nodes_view`): over one cycle every shaft node's centre runs
+through c + s Re((ψ_x, ψ_y) e^{iφ}), φ = 0 … 2π: an ellipse (a segment for a real mode, a circle
+for a whirl mode of an isotropic rotor), traced counter-clockwise about +z when
+−Im(ψ̄_x ψ_y) > 0 (the orbit sense of :func:`gearframe.system.whirl.whirl_direction`).
 Disks are drawn as bars of the solid disk with their mass and polar inertia, r = √(2 I_p / m).
 """
 
@@ -36,7 +40,7 @@ import numpy as np
 import xarray as xr
 
 __all__ = ["COMPONENTS", "MARKER_ANGLE", "Body", "ModeLayout", "mode_layout", "largest_phase", "displacement",
-           "side_view", "end_view"]
+           "side_view", "end_view", "orbits", "nodes_view", "is_whirl"]
 
 COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 MARKER_ANGLE = math.pi / 2  #: φ₀ of the radial markers in the end view [rad]
@@ -197,4 +201,36 @@ def end_view(lay: ModeLayout, phase: float | None = 0.0, points: int = 73) -> di
     for name, (gp, gg, t1, t2) in lay.meshes.items():
         a, b = t1 + moved.get(gp, 0.0), t2 + moved.get(gg, 0.0)
         out[f"mesh {name}"] = {"x": np.array([a[0], b[0]]), "y": np.array([a[1], b[1]])}
+    return out
+
+
+def is_whirl(lay: ModeLayout, tol: float = 1e-9) -> bool:
+    """True when some shaft node's orbit is not a segment: |Im(ψ̄_x ψ_y)| > tol max|ψ_x,y|²."""
+    psi = np.concatenate([p[:, :2] for _, _, p in lay.shafts.values()])
+    big = float(np.max(np.abs(psi))) if psi.size else 0.0
+    return big > 0 and bool(np.max(np.abs(np.imag(np.conj(psi[:, 0]) * psi[:, 1]))) > tol * big**2)
+
+
+def nodes_view(lay: ModeLayout, phase: float | None = 0.0) -> dict[str, dict[str, np.ndarray]]:
+    """End-view positions [m] of every shaft's nodes, ``nodes shaft <name>``: x/y = c + s q(φ)."""
+    s = 0.0 if phase is None else lay.scale
+    ph = 0.0 if phase is None else phase
+    out = {}
+    for name, (_, p, psi) in lay.shafts.items():
+        q = displacement(psi[:, :2], ph)
+        out[f"nodes shaft {name}"] = {"x": p[:, 0] + s * q[:, 0], "y": p[:, 1] + s * q[:, 1]}
+    return out
+
+
+def orbits(lay: ModeLayout, points: int = 73) -> dict[str, dict[str, np.ndarray]]:
+    """The closed orbit [m] of each shaft node in the end view, ``orbit shaft <name> node <label>``:
+    x/y = c + s Re(ψ e^{iφ}) at ``points`` phases φ = 0 … 2π (ascending: the sense of motion)."""
+    if points < 3:
+        raise ValueError(f"an orbit needs at least 3 points, got {points}")
+    e = np.exp(1j * np.linspace(0.0, 2 * math.pi, points))
+    out = {}
+    for name, (labels, p, psi) in lay.shafts.items():
+        for k, label in enumerate(labels):
+            out[f"orbit shaft {name} node {label}"] = {"x": p[k, 0] + lay.scale * np.real(psi[k, 0] * e),
+                                                      "y": p[k, 1] + lay.scale * np.real(psi[k, 1] * e)}
     return out
