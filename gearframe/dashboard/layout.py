@@ -87,6 +87,7 @@ class Views(ExplorerState):
     whirl_speed = param.Integer(default=0, bounds=(0, None), doc="Campbell speed (index) of the whirl table")
     whirl_mode = param.Integer(default=None, allow_None=True,
                                doc="gf.campbell mode drawn by the mode view (None: the Modal table's mode)")
+    whirl_rev = param.Integer(default=0, precedence=-1, doc="counts the Campbell results the Modal tab showed")
 
     def hv_pane(self, obj: Any = None, **params: Any) -> BackendPane:
         """A HoloViews pane with its own axes, drawn with :attr:`output_backend`."""
@@ -127,7 +128,7 @@ class Views(ExplorerState):
             return pn.pane.Markdown("No model loaded.")
         return self.hv_pane(self.quasi_static_plot(), min_height=720, css_classes=["gf-qs"])
 
-    @param.depends("model", "selected_mode", "speed_unit", "output_backend", "campbell_ds", "whirl_speed",
+    @param.depends("model", "selected_mode", "speed_unit", "output_backend", "whirl_rev", "whirl_speed",
                    "whirl_mode")
     def modal_view(self) -> pn.viewable.Viewable:
         if self.is_planetary():
@@ -169,9 +170,11 @@ class Views(ExplorerState):
 
     @param.depends("campbell_ds", watch=True)
     def _new_campbell(self) -> None:
-        """A new Campbell result: its top speed, no whirl mode picked yet."""
+        """A new Campbell result: its top speed, no whirl mode picked yet (one update: the Modal tab is
+        drawn once, so its new speed box is the one the user sees)."""
         cb = self.campbell_ds
-        self.param.update(whirl_mode=None, whirl_speed=0 if cb is None else int(cb.speed.size - 1))
+        self.param.update(whirl_mode=None, whirl_speed=0 if cb is None else int(cb.speed.size - 1),
+                          whirl_rev=self.whirl_rev + 1)
 
     @param.depends("campbell_status")
     def campbell_status_view(self) -> pn.pane.Markdown:

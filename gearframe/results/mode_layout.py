@@ -24,7 +24,7 @@ the same scale as the translations (a torsional mode shows as markers turning by
 The phase of largest amplitude φ* maximises ‖Re(ψ e^{iφ})‖²; with S = Σ ψ_k²
 (no conjugate) ‖Re(ψ e^{iφ})‖² = (‖ψ‖² + Re(S e^{2iφ}))/2, so φ* = −arg(S)/2 (0 for a real mode).
 Orbits (:func:`orbits`, :func:`nodes_view`): over one cycle every shaft node's centre runs
-through c + s Re((ψ_x, ψ_y) e^{iφ}), φ = 0 … 2π: an ellipse (a segment for a real mode, a circle
+through c + s Re((ψ_x, ψ_y) e^{iφ}) over φ ∈ [φ*, φ* + 2π]: an ellipse (a segment for a real mode, a circle
 for a whirl mode of an isotropic rotor), traced counter-clockwise about +z when
 −Im(ψ̄_x ψ_y) > 0 (the orbit sense of :func:`gearframe.system.whirl.whirl_direction`).
 Disks are drawn as bars of the solid disk with their mass and polar inertia, r = √(2 I_p / m).
@@ -224,10 +224,11 @@ def nodes_view(lay: ModeLayout, phase: float | None = 0.0) -> dict[str, dict[str
 
 def orbits(lay: ModeLayout, points: int = 73) -> dict[str, dict[str, np.ndarray]]:
     """The closed orbit [m] of each shaft node in the end view, ``orbit shaft <name> node <label>``:
-    x/y = c + s Re(ψ e^{iφ}) at ``points`` phases φ = 0 … 2π (ascending: the sense of motion)."""
+    x/y = c + s Re(ψ e^{iφ}) at ``points`` phases φ = φ* … φ* + 2π (ascending: the sense of motion;
+    from the phase of largest amplitude φ*, so the mode view's phase steps lie on the samples)."""
     if points < 3:
         raise ValueError(f"an orbit needs at least 3 points, got {points}")
-    e = np.exp(1j * np.linspace(0.0, 2 * math.pi, points))
+    e = np.exp(1j * (lay.phase_max + np.linspace(0.0, 2 * math.pi, points)))
     out = {}
     for name, (labels, p, psi) in lay.shafts.items():
         for k, label in enumerate(labels):
