@@ -135,7 +135,8 @@ class Views(ExplorerState):
             return pn.pane.Markdown(planetary.notice("the FE mode view") + " The lumped modes are listed there.")
         if self.modal_ds is None:
             return pn.pane.Markdown("No model loaded.")
-        table = pn.widgets.Tabulator(self.modal_table(), show_index=False, height=560, selectable=1,
+        whirl = self.campbell_ds is not None and "shape" in self.campbell_ds  # room for the whirl table below
+        table = pn.widgets.Tabulator(self.modal_table(), show_index=False, height=300 if whirl else 560, selectable=1,
                                      disabled=True, sizing_mode="stretch_width", css_classes=["gf-modal-table"],
                                      selection=[int(self.selected_mode)], theme="simple")
         table.param.watch(self._on_mode_pick, "selection")
