@@ -58,9 +58,15 @@ class Explorer(Views, pn.viewable.Viewer):
 
     def mode_layout_plot(self, mode: int | None = None, phase: float | None = None) -> hv.Layout:
         """The deformed train of ``mode`` (default the selected one) at ``phase`` [rad] (default
-        the phase of largest amplitude): side and end views (:mod:`.modeview`)."""
+        the phase of largest amplitude): side and end views (:mod:`.modeview`); with no ``mode`` and a
+        whirl mode picked in the Modal tab, that mode (:func:`.whirlview.whirl_pick`)."""
         from .modeview import mode_layout_plot
+        from .whirlview import whirl_pick, whirl_title
 
+        pick = whirl_pick(self) if mode is None else None
+        if pick is not None:
+            return mode_layout_plot(self.campbell_ds.isel(speed=pick[0]), pick[1], self._system, phase,
+                                    title=whirl_title(self.campbell_ds, *pick, self.speed_unit))
         return mode_layout_plot(self.modal_ds, self.selected_mode if mode is None else mode, self._system, phase)
 
     def campbell_plot(self) -> hv.Overlay:

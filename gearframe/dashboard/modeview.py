@@ -75,12 +75,21 @@ def _lim(view: dict[str, dict[str, np.ndarray]], key: str, pad: float) -> tuple[
     return float(v.min() - pad), float(v.max() + pad)
 
 
-def layout_overlays(lay: ml.ModeLayout, phase: float, direction: str = "x") -> tuple[hv.Overlay, hv.Overlay]:
-    """(side view, end view) of ``lay`` at phase ``phase`` [rad] over the undeformed train (grey)."""
+def layout_overlays(lay: ml.ModeLayout, phase: float, direction: str = "x",
+                    title: str | None = None) -> tuple[hv.Overlay, hv.Overlay]:
+    """(side view, end view) of ``lay`` at phase ``phase`` [rad] over the undeformed train (grey);
+    ``title``: the head of both titles (default "Mode k (f Hz)")."""
     side = hv.Overlay(_side(lay, None, direction) + _side(lay, phase, direction))
-    end = hv.Overlay(_end(lay, None) + _end(lay, phase))
+    orbits: list[hv.Element] = []
+    if ml.is_whirl(lay):  # each node's orbit (thin) and its position at the phase
+        colors = _shaft_colors(lay)
+        orbits = [_curve(d["x"], d["y"], ("modeview_ex", "modeview_ey"), key, color=colors[key.split(" ")[2]],
+                         line_width=1, alpha=0.6) for key, d in ml.orbits(lay).items()]
+        orbits += [hv.Scatter((d["x"] * MM, d["y"] * MM), "modeview_ex", "modeview_ey").opts(
+            color=colors[key.split(" ", 2)[2]], size=6) for key, d in ml.nodes_view(lay, phase).items()]
+    end = hv.Overlay(_end(lay, None) + _end(lay, phase) + orbits)
     pad = 1.5 * lay.fraction * lay.size * MM  # the deformed drawing stays inside at every phase
-    head = f"Mode {lay.mode} ({lay.frequency:.1f} Hz)"
+    head = title or f"Mode {lay.mode} ({lay.frequency:.1f} Hz)"
     side = side.opts(title=f"{head}: side view ({direction}–z)", xlabel="axial position z [mm]",
                      ylabel=f"{direction} [mm]",
                      xlim=_lim(ml.side_view(lay, None, direction), "z", pad),
@@ -91,11 +100,11 @@ def layout_overlays(lay: ml.ModeLayout, phase: float, direction: str = "x") -> t
 
 
 def mode_layout_plot(md: Any, mode: int, system: Any, phase: float | None = None, direction: str = "x",
-                     fraction: float = 0.1) -> hv.Layout:
+                     fraction: float = 0.1, title: str | None = None) -> hv.Layout:
     """The deformed layout of mode ``mode`` as a static HoloViews layout (notebook, SVG download);
     ``phase`` None: the phase of largest amplitude φ*."""
     lay = ml.mode_layout(md, mode, system, fraction)
-    side, end = layout_overlays(lay, lay.phase_max if phase is None else phase, direction)
+    side, end = layout_overlays(lay, lay.phase_max if phase is None else phase, direction, title)
     return (side + end).cols(1).opts(shared_axes=False)
 
 

@@ -238,3 +238,28 @@ def test_real_mode_has_no_orbits_and_pick_is_cleared_by_a_new_campbell(app):
     app.campbell_ds = app.campbell_ds.drop_vars("shape")  # a result without shapes: the button again
     view = wv.whirl_section(app)
     assert any("gf-whirl-go" in b.css_classes for b in view.select(type(view.objects[1][0])))
+
+
+def test_static_plot_of_the_picked_whirl_mode(app):
+    """The SVG download's "mode layout" draws the picked whirl mode: its title, and the orbit of the
+    disk node equal to c + s Re(ψ e^{iφ}) over φ* … φ* + 2π (1e-9 mm)."""
+    import holoviews as hv
+
+    app.compute_campbell(n_speeds=4, blocking=True)
+    app.whirl_mode = 1
+    plot = app.mode_layout_plot()
+    side, end = plot
+    assert side.opts.get("plot").kwargs["title"].startswith("Whirl mode 1 at 1500 rad/s, forward (")
+    curves = [e for e in end if isinstance(e, hv.Curve) and e.data["part"].iloc[0] == "orbit shaft a node 4"]
+    assert len(curves) == 1
+    cb = app.campbell_ds.isel(speed=3)
+    sel = (cb.shaft.values == "a") & (cb.node.values == 4)
+    psi = {c: complex(cb.shape.sel(mode=1).values[sel & (cb.component.values == c)][0]) for c in "xy"}
+    from gearframe.results.mode_layout import mode_layout
+
+    lay = mode_layout(cb, 1, app._system)
+    e = np.exp(1j * (lay.phase_max + np.linspace(0, 2 * np.pi, 73)))
+    np.testing.assert_allclose(curves[0].data["modeview_ex"], lay.scale * np.real(psi["x"] * e) * 1e3, atol=1e-9)
+    np.testing.assert_allclose(curves[0].data["modeview_ey"], lay.scale * np.real(psi["y"] * e) * 1e3, atol=1e-9)
+    app.whirl_mode = None
+    assert app.mode_layout_plot()[0].opts.get("plot").kwargs["title"].startswith(f"Mode {app.selected_mode} (")
