@@ -9,6 +9,9 @@ Both paths run in the same process on the same mode, each rendered into a Bokeh 
 * in place: one step of the :class:`~gearframe.dashboard.modeview.ModeView` player (the deformed
   glyphs' data sources get new columns; same figures, same sources).
 
+Then (#16 session 6) the in-place step of a whirl mode of ``gf.campbell(…, shapes=True)`` at the
+top speed, whose end view also moves every node's dot (orbits drawn once), against the real mode's.
+
 Median of 6 steps each, with the load average (on a shared machine the ratio is what carries over).
 """
 
@@ -56,6 +59,24 @@ def main(system: str = "type_a_spur", mode: int = 28) -> None:
     print(f"{system} mode {mode} ({mv.layout.frequency:.1f} Hz); load average {os.getloadavg()[0]:.1f}; "
           f"one phase step, server side, median of {len(steps)}: rebuild {a:.3f} s, in place {b:.3f} s, "
           f"ratio {a / b:.1f}x")
+    # #16 session 6: a whirl mode of gf.campbell at the top speed, drawn with every node's orbit and dot
+    from gearframe.analysis.campbell import campbell
+
+    hi = float(st.model.spec.operation.speed.stop)
+    cb = campbell(st.model, [hi], modes=12, shapes=True)
+    k = int(next(i for i, w in enumerate(cb.whirl.values[0]) if w != "none"))
+    wv = ModeView(cb.isel(speed=0), k, st._system)
+    doc3 = Document()
+    doc3.add_root(pn.Column(wv.side_pane, wv.end_pane).get_root(doc3))
+    whirl = []
+    for deg in steps:
+        t0 = time.perf_counter()
+        wv.player.value = deg
+        whirl.append(time.perf_counter() - t0)
+    c = statistics.median(whirl)
+    print(f"whirl mode {k} at {hi:g} rad/s ({cb.whirl.values[0][k]}, {wv.layout.frequency:.1f} Hz, orbits of "
+          f"{len(wv.sources) and sum(p.startswith('orbit') for _, p in wv.sources)} nodes): in place {c:.3f} s, "
+          f"{c / b:.2f}x the real mode's step")
 
 
 if __name__ == "__main__":
