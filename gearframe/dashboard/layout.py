@@ -138,7 +138,8 @@ class Views(ExplorerState):
         whirl = self.campbell_ds is not None and "shape" in self.campbell_ds  # room for the whirl table below
         table = pn.widgets.Tabulator(self.modal_table(), show_index=False, height=300 if whirl else 560, selectable=1,
                                      disabled=True, sizing_mode="stretch_width", css_classes=["gf-modal-table"],
-                                     selection=[int(self.selected_mode)], theme="simple")
+                                     selection=[int(self.selected_mode)] if whirlview.whirl_pick(self) is None
+                                     else [], theme="simple")  # a whirl mode drawn: any row draws its real mode
         table.param.watch(self._on_mode_pick, "selection")
         return pn.Column(
             pn.Row(pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)",

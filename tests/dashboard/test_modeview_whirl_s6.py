@@ -192,7 +192,15 @@ def test_picked_forward_and_backward_modes_orbit_with_and_against_the_spin(app):
             q = np.real(psi * np.exp(1j * mv.phase(step)))
             np.testing.assert_allclose(steps[:, j], s * q, atol=1e-9)
         assert mv.layout.body("disc0").center[2] == pytest.approx(L, abs=1e-12)
-    # a pick in the real-mode table draws the real mode again, without orbits
+    # a pick in the real-mode table (none highlighted while a whirl mode is drawn, so even the
+    # selected mode's row is a change) draws the real mode again, without orbits
+    real = next(t for t in app.modal_view().select(pn.widgets.Tabulator) if "gf-modal-table" in t.css_classes)
+    assert real.selection == []
+    real.selection = [app.selected_mode]
+    assert app.whirl_mode is None
+    app.modal_view()
+    assert not app.mode_view.orbits
+    app.whirl_mode = 0
     real = next(t for t in app.modal_view().select(pn.widgets.Tabulator) if "gf-modal-table" in t.css_classes)
     real.selection = [4]
     assert app.whirl_mode is None and app.selected_mode == 4
