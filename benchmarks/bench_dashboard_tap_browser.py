@@ -78,6 +78,11 @@ HOOK = """() => {
 }"""
 
 
+#: JS: whether the page skips BokehJS's unchanged stylesheet writes (live.skip_unchanged_stylesheets)
+SKIPS = """() => { try { return !!window.Bokeh.require("core/dom").InlineStyleSheet.prototype._update.gf_original; }
+                  catch (e) { return false; } }"""
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -171,7 +176,10 @@ def measure(b, root: Path, taps: int, busy: bool) -> dict[str, list[dict[str, fl
         _sweep(pg, 8)
         pg.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
         pg.wait_for_timeout(1500)
+        skips = pg.evaluate(SKIPS)
         rows["idle"] = tap_phases(pg, taps)
+        for r in rows["idle"]:
+            r["skips"] = skips
         if busy:
             other = b.new_page(viewport={"width": 1600, "height": 1100})
             other.goto(url, wait_until="load", timeout=120_000)
@@ -227,6 +235,7 @@ def main() -> None:
                   f"{statistics.median(x['relayouts'] for x in r):.0f} (max {max(x['relayouts'] for x in r)}), PATCH-DOC messages per tap "
                   f"{statistics.median(x['messages'] for x in r):.0f}")
             print(f"  changes: {', '.join(sorted({k for x in r for k in x['kinds']}))}")
+            print(f"  unchanged stylesheet writes skipped: {any(x.get('skips') for x in r)}")
     if "before" in res:
         for case in res["now"]:
             if res["before"].get(case) and res["now"][case]:

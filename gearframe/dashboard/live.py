@@ -24,6 +24,11 @@ but 12 websocket messages (Bokeh's server writes one per event); :func:`one_mess
 changes as one PATCH-DOC message; :func:`send_columns` sends only the columns that changed; the y
 tick labels run along the axis, so a new y range does not resize the axis (no plot layout).
 
+Session 6 (docs/dashboard.md "#16 session 6: repaint"): BokehJS (3.9) re-writes each renderer's
+position stylesheet at every paint, with the same text; each write invalidates the page's styles and
+the next renderer's CSS read (``getComputedStyle``) re-computes them: 27 style recalculations per
+tap. :func:`skip_unchanged_stylesheets` makes a write of unchanged text a no-op in the served page.
+
 The HoloViews functions of :mod:`.plots` stay what notebooks and the HTML export use.
 """
 
@@ -39,6 +44,7 @@ import xarray as xr
 from bokeh.events import Tap
 from bokeh.models import (
     ColumnDataSource,
+    CustomJS,
     HoverTool,
     LabelSet,
     Legend,
@@ -55,7 +61,7 @@ from ..results.model_plots import UM, _color
 from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
 
 __all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document",
-           "send_columns", "one_message"]
+           "send_columns", "one_message", "skip_unchanged_stylesheets", "SKIP_UNCHANGED_JS"]
 
 _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
@@ -202,6 +208,33 @@ def one_message(doc: Any) -> Iterator[None]:
 
     with set_curdoc(doc), pn.io.hold(doc):
         yield
+
+
+#: BokehJS: a stylesheet write of the text it already holds does nothing (``InlineStyleSheet._update``
+#: sets ``textContent`` unconditionally). Idempotent; the original kept as ``gf_original``; without
+#: Bokeh's module (another BokehJS) nothing is changed and nothing thrown.
+SKIP_UNCHANGED_JS = """
+try {
+  const dom = window.Bokeh && window.Bokeh.require ? window.Bokeh.require("core/dom") : null;
+  const proto = dom && dom.InlineStyleSheet ? dom.InlineStyleSheet.prototype : null;
+  if (proto && typeof proto._update === "function" && !proto._update.gf_original) {
+    const write = proto._update;
+    const skip = function (css) { if (this.el.textContent !== css) write.call(this, css); };
+    skip.gf_original = write;
+    proto._update = skip;
+  }
+} catch (err) { /* another BokehJS: leave it as it is */ }
+"""
+
+
+def skip_unchanged_stylesheets(doc: Any) -> None:
+    """In the browser showing ``doc``: skip BokehJS's re-writes of a stylesheet with its own text.
+
+    Why: a plot's paint re-writes every renderer's position stylesheet (its ``update_position``),
+    each write invalidates the styles and the next CSS read re-computes them (a tap: 27 style
+    recalculations of the page in chromium's trace, 8.7 with the writes skipped)."""
+    if doc is not None:
+        doc.js_on_event("document_ready", CustomJS(code=SKIP_UNCHANGED_JS))
 
 
 class SpeedViews:

@@ -78,4 +78,7 @@ def servable_page(argv: Sequence[str] = ()):  # noqa: ANN201 (a Panel template)
 
     warm_pool()
     file = next((a for a in argv if not a.startswith("-")), None)
+    from .live import skip_unchanged_stylesheets
+
+    skip_unchanged_stylesheets(pn.state.curdoc)  # issue 16 session 6: the tap's repaint
     return Explorer(file=file).page().servable(title="gearframe explorer")
