@@ -13,20 +13,15 @@ import pytest
 from bokeh.document import Document
 from bokeh.models import LabelSet
 
-from gearframe.dashboard import Explorer, plots
+from gearframe.dashboard import plots
 from gearframe.dashboard.live import in_document
 
 UM = 1e6
 
 
 @pytest.fixture(scope="module")
-def app():
-    a = Explorer(system="single_stage_spur", speed_count=6, modes=10)
-    a.speed_range = (200.0, 1200.0)
-    assert a.run(blocking=True) is not None, a.error
-    doc = Document()
-    doc.add_root(a.sweep_view().get_root(doc))  # render the panes (the hooks add the speed lines)
-    return a
+def app(served_explorer):
+    return served_explorer[0]  # conftest.py: single_stage_spur, 6 speeds, sweep view rendered
 
 
 def _columns(fig):

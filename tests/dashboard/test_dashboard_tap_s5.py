@@ -38,16 +38,6 @@ from gearframe.dashboard.live import send_columns
 UM = 1e6
 
 
-@pytest.fixture(scope="module")
-def served():
-    a = Explorer(system="single_stage_spur", speed_count=6, modes=10)
-    a.speed_range = (200.0, 1200.0)
-    assert a.run(blocking=True) is not None, a.error
-    doc = Document()
-    doc.add_root(a.sweep_view().get_root(doc))  # render the panes (the hooks add the lines and Tap handlers)
-    return a, doc
-
-
 def _tap(app, doc, x: float) -> list:
     """Events of the document for one tap at ``x`` on the SF(TE) plot (its Tap handler)."""
     events: list = []
@@ -72,8 +62,8 @@ def _defines_models(obj) -> bool:
     return False
 
 
-def test_a_tap_sends_only_data_and_ranges(served) -> None:
-    app, doc = served
+def test_a_tap_sends_only_data_and_ranges(served_explorer) -> None:
+    app, doc = served_explorer
     spec, dte = app.spectrum_pane.object, app.dte_pane.object
     app.select_speed(600.0)
     ids = {m.id for m in doc.models}
@@ -126,8 +116,8 @@ def test_a_tap_sends_only_data_and_ranges(served) -> None:
     assert spec.yaxis[0].major_label_orientation == dte.yaxis[0].major_label_orientation == "vertical"
 
 
-def test_the_same_speed_again_sends_nothing_but_the_line(served) -> None:
-    app, doc = served
+def test_the_same_speed_again_sends_nothing_but_the_line(served_explorer) -> None:
+    app, doc = served_explorer
     app.select_speed(400.0)
     events = _tap(app, doc, 405.0)
     assert app.selected_speed == 400.0 and events == []  # nothing changed, nothing sent
