@@ -143,8 +143,7 @@ def _count_patches(ws) -> None:
 
 def tap_phases(pg, n: int) -> list[dict[str, float]]:
     """Tap ``n`` times at x fractions of the SF(TE) plot (a different computed speed each time); each
-    tap's phases [s] (see the module doc)."""
-    pg.evaluate(HOOK)
+    tap's phases [s] (see the module doc); the page has :data:`HOOK` installed."""
     box = pg.locator(".gf-sfte .bk-Canvas").first.bounding_box() or pg.locator(".gf-sfte canvas").first.bounding_box()
     out = []
     for k in range(n):
@@ -165,39 +164,64 @@ def tap_phases(pg, n: int) -> list[dict[str, float]]:
     return out
 
 
-def measure(b, root: Path, taps: int, busy: bool) -> dict[str, list[dict[str, float]]]:
-    """Serve ``root``, sweep 8 speeds, tap (and again while another page sweeps, with ``busy``)."""
-    proc, url, log = _serve(root)
-    rows: dict[str, list[dict[str, float]]] = {}
-    try:
-        pg = b.new_page(viewport={"width": 1600, "height": 1100})
-        pg.on("websocket", _count_patches)
-        pg.goto(url, wait_until="load", timeout=120_000)
-        pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
-        _sweep(pg, 8)
-        pg.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
-        pg.wait_for_timeout(1500)
-        skips = pg.evaluate(SKIPS)
-        rows["idle"] = tap_phases(pg, taps)
-        for r in rows["idle"]:
-            r["skips"] = skips
-        if busy:
-            other = b.new_page(viewport={"width": 1600, "height": 1100})
-            other.goto(url, wait_until="load", timeout=120_000)
-            other.wait_for_selector(".gf-overview canvas", timeout=120_000)
-            other.locator(".gf-system select").select_option("type_a_spur")
-            other.wait_for_timeout(20_000)
-            _sweep(other, 160, "speeds (", 300)
-            rows["while another session sweeps"] = tap_phases(pg, taps)
-            other.close()
-        pg.close()
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+def _open_swept(b, url: str):
+    """A page of the explorer at ``url`` with an 8-speed sweep of single_stage_spur shown."""
+    pg = b.new_page(viewport={"width": 1600, "height": 1100})
+    pg.on("websocket", _count_patches)
+    pg.goto(url, wait_until="load", timeout=120_000)
+    pg.wait_for_selector(".gf-overview canvas", timeout=120_000)
+    _sweep(pg, 8)
+    pg.locator(".gf-sfte canvas").first.wait_for(timeout=30_000)
+    pg.wait_for_timeout(1500)
+    return pg
+
+
+def _busy_taps(b, pg, url: str, taps: int) -> list[dict[str, float]]:
+    """Taps on ``pg`` while a second page of the same server sweeps type A at 160 speeds."""
+    other = b.new_page(viewport={"width": 1600, "height": 1100})
+    other.goto(url, wait_until="load", timeout=120_000)
+    other.wait_for_selector(".gf-overview canvas", timeout=120_000)
+    other.locator(".gf-system select").select_option("type_a_spur")
+    other.wait_for_timeout(20_000)
+    _sweep(other, 160, "speeds (", 300)
+    rows = tap_phases(pg, taps)
+    other.close()
     return rows
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    proc.terminate()
+    try:
+        proc.wait(20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
+def measure(b, trees: list[tuple[str, Path]], taps: int, rounds: int, busy: bool) -> dict[str, dict[str, list]]:
+    """Serve every tree at once, sweep 8 speeds in a page of each, then tap ``taps`` times on each page
+    in turn, ``rounds`` times (A B B A …: the machine's load drifts alike for all); with ``busy``,
+    then on each tree's page while another page of that server sweeps."""
+    served = {name: _serve(root) for name, root in trees}
+    res: dict[str, dict[str, list]] = {name: {"idle": []} for name, _ in trees}
+    try:
+        pages = {name: _open_swept(b, url) for name, (_, url, _) in served.items()}
+        for name, pg in pages.items():
+            pg.evaluate(HOOK)
+            skips = pg.evaluate(SKIPS)
+            res[name]["skips"] = skips
+        names = list(pages)
+        for r in range(rounds):
+            for name in (names if r % 2 == 0 else names[::-1]):
+                res[name]["idle"] += tap_phases(pages[name], taps)
+        if busy:
+            for name, pg in pages.items():
+                res[name]["while another session sweeps"] = _busy_taps(b, pg, served[name][1], taps)
+        for pg in pages.values():
+            pg.close()
+    finally:
+        for proc, _, _ in served.values():
+            _stop(proc)
+    return res
 
 
 def _summary(r: list[dict[str, float]]) -> dict[str, float]:
@@ -206,23 +230,24 @@ def _summary(r: list[dict[str, float]]) -> dict[str, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--taps", type=int, default=9)
+    ap.add_argument("--taps", type=int, default=5, help="taps per page and round")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds of taps (each page in turn)")
     ap.add_argument("--busy", action="store_true", help="a second session sweeps type A (160 speeds) meanwhile")
     ap.add_argument("--before", type=Path, default=None, help="an older source tree to serve in the same run")
-    ap.add_argument("--now-first", action="store_true", help="serve this tree before the --before one")
+    ap.add_argument("--now-first", action="store_true", help="tap this tree's page first in each round pair")
     a = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
     trees = ([("before", a.before.resolve())] if a.before else []) + [("now", ROOT)]
-    if a.now_first:  # the other order, to see the drift of the machine's load between the two
+    if a.now_first:
         trees.reverse()
-    res: dict[str, dict[str, list[dict[str, float]]]] = {}
+    load0 = os.getloadavg()[0]
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS, headless=True)
-        for name, root in trees:
-            res[name] = measure(b, root, a.taps, a.busy)
+        res = measure(b, trees, a.taps, a.rounds, a.busy)
         b.close()
     for name, rows in res.items():
+        skips = rows.pop("skips")
         for case, r in rows.items():
             if not r:
                 print(f"{name}, {case}: no complete tap")
@@ -236,13 +261,14 @@ def main() -> None:
                   f"{statistics.median(x['relayouts'] for x in r):.0f} (max {max(x['relayouts'] for x in r)}), PATCH-DOC messages per tap "
                   f"{statistics.median(x['messages'] for x in r):.0f}")
             print(f"  changes: {', '.join(sorted({k for x in r for k in x['kinds']}))}")
-            print(f"  unchanged stylesheet writes skipped: {any(x.get('skips') for x in r)}")
+        print(f"  {name}: unchanged stylesheet writes skipped: {skips}")
     if "before" in res:
         for case in res["now"]:
             if res["before"].get(case) and res["now"][case]:
-                print(f"ratio before/now, {case}: "
-                      f"{_summary(res['before'][case])['total'] / _summary(res['now'][case])['total']:.2f}x")
-    print(f"load average {os.getloadavg()[0]:.1f}")
+                b_, n_ = _summary(res["before"][case]), _summary(res["now"][case])
+                print(f"ratio before/now, {case}: click to painted {b_['total'] / n_['total']:.2f}x, "
+                      f"browser render {b_['render'] / n_['render']:.2f}x")
+    print(f"load average {load0:.1f} at the start, {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":
