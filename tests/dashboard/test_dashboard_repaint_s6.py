@@ -77,8 +77,11 @@ def _tap(pg, fx: float) -> dict[str, int]:
 def test_the_document_installs_the_skip_when_ready() -> None:
     doc = Document()
     skip_unchanged_stylesheets(doc)
-    (cb,) = doc.js_event_callbacks["document_ready"]
+    (cb,) = doc.callbacks.js_event_callbacks["document_ready"]
     assert isinstance(cb, CustomJS) and cb.code == SKIP_UNCHANGED_JS
+    sent = doc.to_json(deferred=False)["callbacks"]  # what the browser gets with the document
+    (name, (js,)), = sent["entries"]
+    assert name == "document_ready" and js["name"] == "CustomJS" and js["attributes"]["code"] == SKIP_UNCHANGED_JS
     skip_unchanged_stylesheets(None)  # outside a document: nothing to do, no error
 
 
