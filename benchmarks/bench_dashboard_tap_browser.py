@@ -67,9 +67,10 @@ HOOK = """() => {
     const m = ev.model;
     t.kinds.push(m ? m.type + "." + (ev.attr === "inner_width" && m.title ? "inner_width (" + String(m.title.text).slice(0, 12) + ")" : ev.attr || ev.constructor.name) : "message " + (ev.msg_type || Object.keys(ev).join("/")));
     const title = m && (m.type === "Title" || m.constructor.name === "Title") ? String(m.text) : "";
-    const data = m && ev.attr === "data" && m.data instanceof Map ? m.data : null;  // a variant without title changes
-    if (title.startsWith("DTE spectrum at") || (data && data.has("spectrum_amplitude"))) t.spectrum = true;
-    if (title.startsWith("DTE at") || (data && data.has("dte"))) t.dte = true;
+    const d = m && ev.attr === "data" ? m.data : null;  // the data also mark it (a variant without title changes)
+    const has = (k) => d != null && (d instanceof Map ? d.has(k) : k in d);
+    if (title.startsWith("DTE spectrum at") || has("spectrum_amplitude")) t.spectrum = true;
+    if (title.startsWith("DTE at") || has("dte")) t.dte = true;
     if (m && m.type === "Span" && ev.attr === "location") t.spans += 1;
     if (t.patch === null && t.spectrum && t.dte && t.spans >= 3) {
       t.patch = performance.now();
