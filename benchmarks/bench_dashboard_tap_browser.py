@@ -1,9 +1,12 @@
 """Issue 16 (tap latency, session 4): one tap on SF(TE) in headless Debian chromium, in phases.
 
-Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 9] [--busy] [--before DIR]``.
-``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive 731b439 | tar -x -C DIR``
-or ``git worktree add --detach DIR b20819a``) in the same run, one server after the other (``--now-first``:
-this tree first), and print the ratio.
+Not a timed test. ``python benchmarks/bench_dashboard_tap_browser.py [--taps 5] [--rounds 3] [--busy] [--before DIR]``.
+``--before DIR``: also serve the gearframe source tree in DIR (e.g. ``git archive c236a34 | tar -x -C DIR``)
+in the same run. Session 6: both trees are served at once, a page of each swept, and the pages tapped
+in turn, ``--taps`` taps per page and round, ``--rounds`` rounds in the order A B B A … (``--now-first``:
+this tree is A), so the machine's load drifts alike for both; the ratios of the medians are printed
+(click to painted, browser render), and whether each page skips BokehJS's stylesheet re-writes of
+unchanged text (``live.skip_unchanged_stylesheets``).
 
 Session 5 also counts, per tap, the Bokeh plot layouts (``PlotView.compute_layout``) and page layouts
 (``invalidate_layout`` of a pane, row or column) from the click until 0.4 s after the painted frame,
