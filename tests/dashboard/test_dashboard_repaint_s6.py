@@ -13,11 +13,18 @@ Uses the server of ``test_dashboard_browser``."""
 
 from __future__ import annotations
 
+import re
+import tomllib
+
+import numpy as np
 import pytest
 from bokeh.document import Document
-from bokeh.models import CustomJS
+from bokeh.models import CustomJS, LabelSet
 
-from gearframe.dashboard.live import SKIP_UNCHANGED_JS, skip_unchanged_stylesheets
+from gearframe.dashboard.live import SKIP_UNCHANGED_JS, skip_unchanged_stylesheets, spectrum_figure
+from gearframe.dashboard.state import ExplorerState
+from gearframe.model import catalog_path
+from gearframe.results.model_plots import _color
 
 from .test_dashboard_browser import _clean, _run_sweep, _titles, open_logged_page, server  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
@@ -109,3 +116,37 @@ def test_a_tap_rewrites_no_stylesheet_with_its_own_text(browser, server):  # noq
         _clean(pg)
     finally:
         pg.close()
+
+
+def test_live_spectrum_labels_sit_at_their_meshs_harmonics() -> None:
+    """The tapped spectrum (Bokeh figure of the served page) of type B (pinion → idler → wheel, two
+    meshes): each mesh's labels are in its colour, on one of its own spikes, and a label
+    ``k×f_<mesh>`` sits at order k × z_pinion (the first mesh's spikes just left of it, the second's
+    just right). Reference: the tooth numbers of the model file (both
+    meshes of an idler train pass z_pinion teeth per driver revolution)."""
+    spec = tomllib.loads(catalog_path("type_b_spur").read_text())
+    z1 = next(g["teeth"] for g in spec["gears"] if g["name"] == "pinion")
+    assert z1 == 23
+    a = ExplorerState(system="type_b_spur", speed_count=3, modes=20)
+    a.speed_range = (200.0, 800.0)
+    ds = a.run(blocking=True)
+    assert ds is not None, a.error
+    fig, sources = spectrum_figure(ds, 500.0, a.shaft_orders())
+    meshes = [str(m) for m in ds.mesh.values]
+    labelsets = [m for m in fig.center if isinstance(m, LabelSet)]
+    assert meshes == ["stage1", "stage2"] and len(labelsets) == 2
+    harmonics = 0
+    for i, (mesh, spikes, labels) in enumerate(zip(meshes, sources[::2], sources[1::2])):
+        assert labelsets[i].source is labels and labelsets[i].text_color == _color(i)
+        x, amp = np.asarray(spikes.data["spectrum_order"]), np.asarray(spikes.data["spectrum_amplitude"])
+        for lx, ly, text in zip(labels.data["x"], labels.data["y"], labels.data["text"]):
+            j = int(np.argmin(abs(x - lx)))
+            assert x[j] == lx and amp[j] == ly and ly > 0, (mesh, text)  # on a spike of its own mesh
+            k = re.fullmatch(rf"(\d+)×f_{mesh}", text)
+            if k:
+                off = lx - int(k.group(1)) * z1  # the meshes' spikes side by side: ≤ 6 % of the line spacing z1
+                assert abs(off) <= 0.06 * z1 * (1 + 1e-9) and (off < 0) == (i == 0), (mesh, text, lx)
+                harmonics += 1
+            else:
+                assert f"f_{mesh}" in text or "×f_" not in text, (mesh, text)  # never named after the other mesh
+    assert harmonics >= 2
