@@ -285,7 +285,9 @@ class Explorer(Views, pn.viewable.Viewer):
         """The plot with the selected speed as a red dotted line (a Bokeh Span the tap moves: nothing
         else is sent); a tap (Bokeh's Tap event, ``live.py``) selects the nearest computed speed."""
         f = plots.speed_factor(self.speed_unit)
-        return obj.opts(hooks=[self.live.marker_hook(lambda x: self.select_speed(x / f))])
+        # the plot's own hooks are kept (``opts(hooks=…)`` replaces the list: the readable ticks and the
+        # unaligned frame of plots.HOOKS were lost on these plots until #16 session 6)
+        return obj.opts(hooks=[*plots.HOOKS, self.live.marker_hook(lambda x: self.select_speed(x / f))])
 
     @param.depends("selected_speed", "freq_unit", watch=True)
     def _refresh_selected(self) -> None:

@@ -61,12 +61,14 @@ _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
 
 def _figure(title: str, xlabel: str, ylabel: str, filename: str, **kw: Any) -> Any:
+    # frame_align=False: the frame is not aligned with the other plots of the Sweep column (their
+    # legends and colour bar would narrow it); the legend sits below the plot (#16 session 6)
     fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, tools=_TOOLS, sizing_mode="stretch_width",
-                 height=300, min_height=280, **kw)
+                 height=330, min_height=280, frame_align=False, **kw)
     for tool in fig.toolbar.tools:  # a named save needs no prompt() (see svgexport.name_save_files)
         if isinstance(tool, SaveTool):
             tool.filename = filename
-    fig.add_layout(Legend(items=[], click_policy="hide"), "right")
+    fig.add_layout(Legend(items=[], click_policy="hide", orientation="horizontal", location="top_left"), "below")
     # y tick labels along the axis: the axis' width is then the labels' line height, the same for
     # every range, so a tap's new y range re-draws the plot without re-laying it out (with horizontal
     # labels "0.5" → "12.5" widens the axis: BokehJS re-computes the plot's layout and sends its

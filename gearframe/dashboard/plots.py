@@ -32,7 +32,7 @@ __all__ = [
     "PALETTE", "model_tables", "layout_sketch", "quasi_static", "modal_table", "mode_shape", "sf_te",
     "dynamic_factor", "dte_trace", "spectrum", "waterfall", "order_labels", "nearest_speed", "pitch_radius",
     "mesh_report_table", "campbell", "difference", "speed_factor", "RPM", "MARKERS", "spectrum_lines",
-    "spectrum_xlabel", "speed_text",
+    "spectrum_xlabel", "speed_text", "HOOKS", "legend_below", "legend_text", "LEGEND_CHARS",
 ]
 
 
@@ -48,8 +48,46 @@ def _readable_ticks(plot: Any, element: Any) -> None:
         ax.major_label_policy = NoOverlap(min_distance=8)
 
 
-_KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False,
-           hooks=[_readable_ticks])
+def _own_frame(plot: Any, element: Any) -> None:
+    """Bokeh hook: the plot's frame is not aligned with its neighbours'. A Bokeh ``Column`` aligns
+    the frames of the plots it holds (every plot takes the widest left and right panels of the
+    column), so one plot's long legend or the waterfall's colour bar narrowed every sweep plot
+    (#16 session 6: 286 → 199 px at 1280 px after a second run)."""
+    plot.state.frame_align = False
+
+
+#: the hooks of every plot here (a caller adding its own hook passes ``hooks=[*HOOKS, its_hook]``)
+HOOKS = [_readable_ticks, _own_frame]
+
+_KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False, hooks=HOOKS)
+
+#: longest legend label [characters]; longer labels end in "…"
+LEGEND_CHARS = 28
+#: a legend entry's width [px] ≈ _ENTRY_PX + _CHAR_PX × characters (BokehJS, 13 px font, measured)
+_ENTRY_PX, _CHAR_PX = 47.0, 6.8
+#: data-area width the legend must fit [px]: layout.MIN_PLOT_WIDTH less the axis and the toolbar
+_LEGEND_WIDTH = 300.0
+#: height of one legend row and of the legend's margins [px] (BokehJS, measured)
+_ROW_PX, _LEGEND_PAD = 26, 30
+
+
+def legend_text(text: str, n: int = LEGEND_CHARS) -> str:
+    """``text`` cut to ``n`` characters (the last one an ellipsis) for a legend entry."""
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def legend_below(labels: Sequence[str], height: int) -> dict[str, Any]:
+    """Options of an overlay whose legend sits below the plot in as many columns as fit the
+    narrowest data area, the plot made taller by the legend's rows: the legend never takes width
+    from the data area (#16 session 6; a legend on the right took 166 px of a 503 px plot)."""
+    labels = [str(x) for x in dict.fromkeys(labels) if x]
+    if not labels:
+        return dict(height=height, show_legend=False)
+    widest = sorted((_ENTRY_PX + _CHAR_PX * len(x) for x in labels), reverse=True)
+    cols = max([1] + [c for c in range(1, len(labels) + 1) if sum(widest[:c]) <= _LEGEND_WIDTH])
+    rows = -(-len(labels) // cols)
+    return dict(height=height + _LEGEND_PAD + _ROW_PX * rows, legend_position="bottom", legend_cols=cols)
+
 
 #: marker of each flagged condition on the speed curves
 MARKERS = {"contact loss": ("triangle", "#D55E00"), "unstable": ("square", "#CC0000"),
@@ -76,7 +114,7 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
         for k, o in enumerate(others):
             if var in o and mesh in o.mesh.values:
                 els.append(hv.Curve((o.speed.values * f, o[var].sel(mesh=mesh).values * scale), xd, yd,
-                                    label=f"{mesh} {_run_label(o, f'run {k + 1}')}").opts(
+                                    label=legend_text(f"{mesh} {_run_label(o, f'run {k + 1}')}")).opts(
                     color=_color(i), line_dash=["dashed", "dotted", "dashdot"][k % 3], alpha=0.75))
     yall = ds[var].values * scale
     for name, speeds in flagged_speeds(ds).items():
@@ -88,8 +126,8 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
                 marker=marker, color=color, size=11, fill_alpha=0.2, line_width=2))  # an x visible on a curve
     if selected is not None:
         els.append(hv.VLine(float(selected) * f).opts(color="red", line_dash="dotted", line_width=2))
-    return hv.Overlay(els).opts(title=title, min_height=300, xlabel=f"driver speed [{speed_unit}]",
-                                ylabel=ylabel, legend_position="right", **_KW)
+    return hv.Overlay(els).opts(title=title, xlabel=f"driver speed [{speed_unit}]", ylabel=ylabel,
+                                **legend_below([e.label for e in els], 300), **_KW)
 
 
 def sf_te(ds: xr.Dataset, reference: xr.Dataset | Sequence[xr.Dataset] | None = None,
@@ -127,11 +165,11 @@ def difference(ds: xr.Dataset, others: Sequence[xr.Dataset], speed_unit: str = "
             base = np.interp(ds.speed.values, o.speed.values, o.sf_te.sel(mesh=mesh).values)
             d = (ds.sf_te.sel(mesh=mesh).values - base) * UM
             els.append(hv.Curve((ds.speed.values * f, d), "diff_speed", "diff_sf",
-                                label=f"{mesh}: latest − {_run_label(o, f'run {k + 1}')}").opts(
+                                label=legend_text(f"{mesh}: latest − {_run_label(o, f'run {k + 1}')}")).opts(
                 color=_color(i), line_dash=["solid", "dashed", "dotted"][k % 3]))
-    return hv.Overlay(els).opts(title="Difference of SF(TE): latest run − compared run", min_height=260,
+    return hv.Overlay(els).opts(title="Difference of SF(TE): latest run − compared run",
                                 xlabel=f"driver speed [{speed_unit}]", ylabel="ΔSF(TE) [µm]",
-                                legend_position="right", **_KW)
+                                **legend_below([e.label for e in els], 260), **_KW)
 
 
 def nearest_speed(ds: xr.Dataset, x: float) -> float:
@@ -151,11 +189,12 @@ def dte_trace(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> hv.Ove
     """DTE over one base period at the computed speed nearest ``speed`` (one curve per mesh)."""
     one = pp.select_speed(ds, speed)
     deg = np.degrees(ds.angle.values)
-    els = [hv.Curve((deg, one.dte.sel(mesh=m).values * UM), "dte_angle", "dte", label=str(m)).opts(color=_color(i))
-           for i, m in enumerate(ds.mesh.values)]
-    return hv.Overlay(els).opts(title=f"DTE at {_speed_text(float(one.speed), speed_unit)}", min_height=280,
-                                xlabel="driver angle [deg]", ylabel="DTE [µm]", legend_position="right",
-                                xlim=(float(deg.min()), float(deg.max())), **_KW)
+    els = [hv.Curve((deg, one.dte.sel(mesh=m).values * UM), "dte_angle", "dte",
+                    label=legend_text(str(m))).opts(color=_color(i)) for i, m in enumerate(ds.mesh.values)]
+    return hv.Overlay(els).opts(title=f"DTE at {_speed_text(float(one.speed), speed_unit)}",
+                                xlabel="driver angle [deg]", ylabel="DTE [µm]",
+                                xlim=(float(deg.min()), float(deg.max())), **legend_below([e.label for e in els], 280),
+                                **_KW)
 
 
 def _shaft_orders(ds: xr.Dataset, shaft_orders: Mapping[str, float] | None) -> dict[str, float]:
@@ -245,15 +284,15 @@ def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | N
     els: list[Any] = []
     for i, line in enumerate(lines):
         els.append(hv.Spikes((line["x"], line["amp"]), "spectrum_order", "spectrum_amplitude",
-                             label=line["mesh"]).opts(color=_color(i), line_width=3, tools=["hover"]))
+                             label=legend_text(line["mesh"])).opts(color=_color(i), line_width=3, tools=["hover"]))
         if line["text"]:
             lab = pd.DataFrame({"x": line["lx"], "y": line["ly"], "text": line["text"]})
             els.append(hv.Labels(lab, ["x", "y"], "text").redim(x="spectrum_order", y="spectrum_amplitude").opts(
                 text_font_size="8pt", text_color=_color(i), text_baseline="bottom",
                 text_align="left" if i % 2 == 0 else "right", xoffset=0))
-    return hv.Overlay(els).opts(title=f"DTE spectrum at {_speed_text(s, speed_unit)}", min_height=280,
-                                xlabel=spectrum_xlabel(freq_unit), ylabel="|DTE| [µm]", legend_position="right",
-                                **_KW)
+    return hv.Overlay(els).opts(title=f"DTE spectrum at {_speed_text(s, speed_unit)}",
+                                xlabel=spectrum_xlabel(freq_unit), ylabel="|DTE| [µm]",
+                                **legend_below([e.label for e in els if isinstance(e, hv.Spikes)], 280), **_KW)
 
 
 def _regular(v: np.ndarray) -> bool:
