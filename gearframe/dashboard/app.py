@@ -25,6 +25,7 @@ import param
 from . import export, plots
 from .layout import SYSTEM_FONT, Fast, LocalFast, Views, btn, named, page
 from .live import SpeedViews
+from .modelviews import equal_scale
 from .nonlinear import BranchState
 from .state import DEVIATION_TEMPLATES, _split_quantity, deviation_templates
 from .svgexport import svg_widgets
@@ -48,7 +49,7 @@ class Explorer(Views, pn.viewable.Viewer):
     # ------------------------------------------------------------------ plots (each usable on its own)
 
     def layout_plot(self) -> hv.Overlay:
-        return plots.layout_sketch(self.model, self._system)
+        return equal_scale(plots.layout_sketch(self.model, self._system))  # circles drawn as circles
 
     def quasi_static_plot(self) -> hv.Layout:
         return plots.quasi_static(self.quasi_static_ds)

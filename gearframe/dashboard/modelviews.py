@@ -21,7 +21,7 @@ from ..results.model_plots import UM, _color
 from ..results.model_plots import mode_shape_plot as _mode_shape
 
 __all__ = ["RPM", "speed_factor", "mesh_report_table", "modal_table", "quasi_static", "mode_shape",
-           "mesh_orders", "campbell"]
+           "mesh_orders", "campbell", "equal_scale"]
 
 RPM = 60.0 / (2.0 * np.pi)  #: rad/s -> rpm
 
@@ -156,3 +156,23 @@ def campbell(md: xr.Dataset, mr: xr.Dataset, speeds: np.ndarray, harmonics: int 
         xlabel=f"driver speed [{speed_unit}]", ylabel="frequency [Hz]", ylim=(0, fmax),
         xlim=(float(sp.min() * f), float(sp.max() * f)), legend_position="right",
         legend_limit=len(els) + 1)  # HoloViews drops the legend above 25 glyphs: one mode line each
+
+
+def _equal_scale_hook(plot: Any, element: Any) -> None:
+    """Bokeh hook: data ranges that BokehJS fits to the drawn frame with one scale on both axes
+    (``match_aspect`` acts only on a ``DataRange1d``; HoloViews' fixed ranges and ``data_aspect``
+    on a responsive plot sized the canvas, not the frame, and circles were drawn as ellipses)."""
+    from bokeh.models import DataRange1d
+
+    fig = plot.state
+    fig.x_range = DataRange1d(range_padding=0.08)
+    fig.y_range = DataRange1d(range_padding=0.08)
+    fig.match_aspect, fig.aspect_scale, fig.frame_align = True, 1.0, False
+
+
+def equal_scale(ov: hv.Overlay) -> hv.Overlay:
+    """``ov`` (a sketch in one length unit on both axes, e.g. the layout's pitch circles) drawn
+    with as many pixels per mm in x as in y at any plot width: the ranges are BokehJS's, fitted
+    to the data and padded to the frame's aspect (#16 session 6)."""
+    return ov.opts(hv.opts.Overlay(data_aspect=None, aspect=None, xlim=(None, None), ylim=(None, None),
+                                   responsive=True, hooks=[_equal_scale_hook]))
