@@ -52,7 +52,7 @@ from bokeh.plotting import figure
 
 from ..results import postprocess as pp
 from ..results.model_plots import UM, _color
-from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
+from .plots import mesh_label, spectrum_lines, spectrum_xlabel, speed_factor, speed_text
 
 __all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document",
            "send_columns", "one_message"]
@@ -111,7 +111,7 @@ def spectrum_figure(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, flo
         sources += [src, labels]
         r = fig.segment(x0="spectrum_order", y0=0.0, x1="spectrum_order", y1="spectrum_amplitude", source=src,
                         line_width=3, line_color=_color(i))
-        fig.legend[0].items.append(LegendItem(label=str(ds.mesh.values[i]), renderers=[r]))
+        fig.legend[0].items.append(LegendItem(label=mesh_label(ds.mesh.values[i]), renderers=[r]))
         fig.add_layout(LabelSet(x="x", y="y", text="text", text_font_size="8pt", text_color=_color(i),
                                 text_baseline="bottom", text_align="left" if i % 2 == 0 else "right",
                                 source=labels))
@@ -154,7 +154,7 @@ def dte_figure(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> tuple
         src = ColumnDataSource({"dte_angle": deg, "dte": np.zeros_like(deg)})
         sources.append(src)
         r = fig.line("dte_angle", "dte", source=src, line_width=2, line_color=_color(i))
-        fig.legend[0].items.append(LegendItem(label=str(m), renderers=[r]))
+        fig.legend[0].items.append(LegendItem(label=mesh_label(m), renderers=[r]))
     fig.add_tools(HoverTool(tooltips=[("angle [deg]", "@dte_angle{0.0}"), ("DTE [µm]", "@dte{0.000}")]))
     update_dte((fig, sources), ds, speed, speed_unit)
     return fig, sources

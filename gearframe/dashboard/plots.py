@@ -32,7 +32,7 @@ __all__ = [
     "PALETTE", "model_tables", "layout_sketch", "quasi_static", "modal_table", "mode_shape", "sf_te",
     "dynamic_factor", "dte_trace", "spectrum", "waterfall", "order_labels", "nearest_speed", "pitch_radius",
     "mesh_report_table", "campbell", "difference", "speed_factor", "RPM", "MARKERS", "spectrum_lines",
-    "spectrum_xlabel", "speed_text", "HOOKS", "legend_below", "legend_text", "LEGEND_CHARS",
+    "spectrum_xlabel", "speed_text", "HOOKS", "legend_below", "legend_text", "mesh_label", "LEGEND_CHARS",
 ]
 
 
@@ -76,7 +76,7 @@ def legend_text(text: str, n: int = LEGEND_CHARS) -> str:
     return text if len(text) <= n else text[: n - 1] + "…"
 
 
-def _mesh_text(mesh: Any) -> str:
+def mesh_label(mesh: Any) -> str:
     """A mesh's name in a legend: cut to 16 characters, so that "<mesh> <run>" keeps its run part."""
     return legend_text(str(mesh), 16)
 
@@ -113,13 +113,13 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
     sp = ds.speed.values * f
     for i, mesh in enumerate(ds.mesh.values):
         y = ds[var].sel(mesh=mesh).values * scale
-        els.append(hv.Curve((sp, y), xd, yd, label=_mesh_text(mesh)).opts(color=_color(i), line_width=2,
+        els.append(hv.Curve((sp, y), xd, yd, label=mesh_label(mesh)).opts(color=_color(i), line_width=2,
                                                                      tools=["hover", "tap"]))
         els.append(hv.Scatter((sp, y), xd, yd).opts(color=_color(i), size=4))
         for k, o in enumerate(others):
             if var in o and mesh in o.mesh.values:
                 els.append(hv.Curve((o.speed.values * f, o[var].sel(mesh=mesh).values * scale), xd, yd,
-                                    label=legend_text(f"{_mesh_text(mesh)} {_run_label(o, f'run {k + 1}')}")).opts(
+                                    label=legend_text(f"{mesh_label(mesh)} {_run_label(o, f'run {k + 1}')}")).opts(
                     color=_color(i), line_dash=["dashed", "dotted", "dashdot"][k % 3], alpha=0.75))
     yall = ds[var].values * scale
     for name, speeds in flagged_speeds(ds).items():
@@ -170,7 +170,7 @@ def difference(ds: xr.Dataset, others: Sequence[xr.Dataset], speed_unit: str = "
             base = np.interp(ds.speed.values, o.speed.values, o.sf_te.sel(mesh=mesh).values)
             d = (ds.sf_te.sel(mesh=mesh).values - base) * UM
             els.append(hv.Curve((ds.speed.values * f, d), "diff_speed", "diff_sf",
-                                label=legend_text(f"{_mesh_text(mesh)}: latest − {_run_label(o, f'run {k + 1}')}")).opts(
+                                label=legend_text(f"{mesh_label(mesh)}: latest − {_run_label(o, f'run {k + 1}')}")).opts(
                 color=_color(i), line_dash=["solid", "dashed", "dotted"][k % 3]))
     return hv.Overlay(els).opts(title="Difference of SF(TE): latest run − compared run",
                                 xlabel=f"driver speed [{speed_unit}]", ylabel="ΔSF(TE) [µm]",
@@ -195,7 +195,7 @@ def dte_trace(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> hv.Ove
     one = pp.select_speed(ds, speed)
     deg = np.degrees(ds.angle.values)
     els = [hv.Curve((deg, one.dte.sel(mesh=m).values * UM), "dte_angle", "dte",
-                    label=_mesh_text(m)).opts(color=_color(i)) for i, m in enumerate(ds.mesh.values)]
+                    label=mesh_label(m)).opts(color=_color(i)) for i, m in enumerate(ds.mesh.values)]
     return hv.Overlay(els).opts(title=f"DTE at {_speed_text(float(one.speed), speed_unit)}",
                                 xlabel="driver angle [deg]", ylabel="DTE [µm]",
                                 xlim=(float(deg.min()), float(deg.max())), **legend_below([e.label for e in els], 280),
@@ -289,7 +289,7 @@ def spectrum(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, float] | N
     els: list[Any] = []
     for i, line in enumerate(lines):
         els.append(hv.Spikes((line["x"], line["amp"]), "spectrum_order", "spectrum_amplitude",
-                             label=_mesh_text(line["mesh"])).opts(color=_color(i), line_width=3, tools=["hover"]))
+                             label=mesh_label(line["mesh"])).opts(color=_color(i), line_width=3, tools=["hover"]))
         if line["text"]:
             lab = pd.DataFrame({"x": line["lx"], "y": line["ly"], "text": line["text"]})
             els.append(hv.Labels(lab, ["x", "y"], "text").redim(x="spectrum_order", y="spectrum_amplitude").opts(
