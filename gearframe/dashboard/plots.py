@@ -91,7 +91,9 @@ def legend_below(labels: Sequence[str], height: int) -> dict[str, Any]:
     widest = sorted((_ENTRY_PX + _CHAR_PX * len(x) for x in labels), reverse=True)
     cols = max([1] + [c for c in range(1, len(labels) + 1) if sum(widest[:c]) <= _LEGEND_WIDTH])
     rows = -(-len(labels) // cols)
-    return dict(height=height + _LEGEND_PAD + _ROW_PX * rows, legend_position="bottom", legend_cols=cols)
+    # margin 4 px (Bokeh's 10): the legend close under its own x label, apart from the next plot's title
+    return dict(height=height + _LEGEND_PAD + _ROW_PX * rows, legend_position="bottom", legend_cols=cols,
+                legend_opts={"margin": 4})
 
 
 #: marker of each flagged condition on the speed curves

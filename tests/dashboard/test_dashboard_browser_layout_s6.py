@@ -161,6 +161,9 @@ def test_worst_legend_keeps_the_data_area_at_1280px(browser, server, shots):  # 
         sf = next(p for p in second if p["title"].startswith("SF(DTE)"))
         assert set(sf["legends"]) == {mesh, f"{mesh} #1 ism/auto", "unstable", "not converged"}, sf["legends"]
         assert len(second) >= 6, [p["title"] for p in second]
+        for p in second:  # the boxes for docs/dashboard.md (pytest -s)
+            print(f"{p['title'][:24]}: plot {p['plot'][2] - p['plot'][0]:.0f} × {p['plot'][3] - p['plot'][1]:.0f} px, "
+                  f"frame {p['frame'][2] - p['frame'][0]:.0f} × {p['frame'][3] - p['frame'][1]:.0f} px, {p['legends']}")
         for p in second:
             width, frame = p["plot"][2] - p["plot"][0], p["frame"][2] - p["frame"][0]
             assert width >= MIN_PLOT - 25 and frame >= MIN_FRAME, (p["title"], width, frame)

@@ -47,13 +47,13 @@ def test_legend_text_is_cut_with_an_ellipsis():
 def test_legend_below_columns_and_height():
     # entry widths 47 + 6.8 × characters [px]: "stage1" 87.8, "not converged" 135.4, 3 × 16 chars 155.8
     one = plots.legend_below(["stage1"], 300)
-    assert one == {"height": 300 + 30 + 26, "legend_position": "bottom", "legend_cols": 1}
+    assert one == {"height": 300 + 30 + 26, "legend_position": "bottom", "legend_cols": 1, "legend_opts": {"margin": 4}}
     # 87.8 + 87.8 + 135.4 = 311 > 300: two columns, two rows
     three = plots.legend_below(["stage1", "stage2", "not converged"], 300)
     assert three["legend_cols"] == 2 and three["height"] == 300 + 30 + 2 * 26
     # duplicates count once, empty labels not at all
     assert plots.legend_below(["stage1", "", "stage1"], 260) == {"height": 260 + 56, "legend_position": "bottom",
-                                                                  "legend_cols": 1}
+                                                                  "legend_cols": 1, "legend_opts": {"margin": 4}}
     wide = plots.legend_below(["a" * 16] * 1 + ["b" * 16, "c" * 16], 300)  # 155.8 × 2 > 300
     assert wide["legend_cols"] == 1 and wide["height"] == 300 + 30 + 3 * 26
     assert plots.legend_below([], 280) == {"height": 280, "show_legend": False}
