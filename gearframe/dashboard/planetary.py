@@ -47,7 +47,9 @@ def model_view(state: Any) -> Any:
     from ..results.planetary_plots import layout_plot, modes_plot
 
     m, ds = state.model, state.modal_ds
-    lay = layout_plot(m).opts(responsive=True, min_height=420, data_aspect=1, aspect=None)
+    from .modelviews import equal_scale
+
+    lay = equal_scale(layout_plot(m)).opts(min_height=420)  # one scale on both axes (#16 session 6)
     modes = modes_plot(ds).opts(responsive=True, min_height=360, show_grid=True, ylabel="natural frequency [Hz]",
                                 title=f"{ds.sizes['mode']} modes of the lumped planetary model by type")
     return pn.Column(

@@ -36,12 +36,16 @@ pytestmark = [pytest.mark.timeout(900), pytest.mark.browser, pytest.mark.slow]
 LONG = "stage1_input_to_output_helical"
 
 #: the Model tab's layout plot: frame (page px), ranges, and the extents (page px) of each drawn path
-_LAYOUT = """() => { const out = []; const seen = new Set();
+_LAYOUT = """(title) => { const out = []; const seen = new Set();
   const walk = (v) => { if (!v || seen.has(v)) return; seen.add(v);
-    if (v.frame && v.model && v.renderer_views && v.model.title && v.model.title.text.startsWith("Layout of")) {
+    if (v.frame && v.model && v.renderer_views && v.model.title && v.model.title.text.startsWith(title)) {
       const r = v.el.getBoundingClientRect(); const f = v.frame.bbox; const paths = [];
       for (const rv of v.renderer_views.values()) { const g = rv.glyph;
-        if (!g || !g.sxs || !rv.model.visible) continue;
+        if (!g || !rv.model.visible) continue;
+        if (!g.sxs && g.sx && g.sx.length > 10) {  // a Line (hv.Curve): one path
+          const xs = Array.from(g.sx), ys = Array.from(g.sy);
+          paths.push([Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)]); continue; }
+        if (!g.sxs) continue;
         for (let i = 0; i < g.sxs.length; i++) { const xs = Array.from(g.sxs.get ? g.sxs.get(i) : g.sxs[i]);
           const ys = Array.from(g.sys.get ? g.sys.get(i) : g.sys[i]);
           if (xs.length > 10) paths.push([Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)]); } }
@@ -60,9 +64,9 @@ _LAYOUT = """() => { const out = []; const seen = new Set();
   return out; }"""
 
 
-def _layout_view(pg, backend: str = "canvas") -> dict:
+def _layout_view(pg, backend: str = "canvas", title: str = "Layout of") -> dict:
     def ready():
-        vs = [v for v in pg.evaluate(_LAYOUT) if v["backend"] == backend]
+        vs = [v for v in pg.evaluate(_LAYOUT, title) if v["backend"] == backend]
         ok = vs and vs[0]["frame"][2] > vs[0]["frame"][0] and len(vs[0]["paths"]) >= 2 and all(
             v is not None for v in vs[0]["x"] + vs[0]["y"])
         return vs[0] if ok else None
@@ -110,6 +114,25 @@ def test_model_layout_draws_circles_as_circles(browser, server, shots, width):  
             box = next((t for t in v["texts"] if t["t"] == text), None)
             assert box is not None, [t["t"] for t in v["texts"]]
             assert v["plot"][0] - 1 <= box["x0"] and box["x1"] <= v["plot"][2] + 1, (text, box, v["plot"])
+        _clean(pg)
+    finally:
+        pg.close()
+
+
+def test_planetary_layout_has_one_scale_at_1280px(browser, server):  # noqa: F811
+    """The planetary set's layout (sun, ring, carrier, planets: aspect "equal" with a responsive
+    width was 0.881 px/mm in x per px/mm in y at 1280 px) drawn through ``equal_scale`` too."""
+    pg = open_logged_page(browser, server, {"width": 1280, "height": 1000}, 120_000)
+    try:
+        pg.locator(".gf-system select").select_option("planetary_lin_parker")
+        v = _layout_view(pg, title="planetary layout")
+        f = v["frame"]
+        px_mm_x = (f[2] - f[0]) / (v["x"][1] - v["x"][0])
+        px_mm_y = (f[3] - f[1]) / (v["y"][1] - v["y"][0])
+        assert px_mm_x == pytest.approx(px_mm_y, rel=0.02), (px_mm_x, px_mm_y, v["frame"], v["x"], v["y"])
+        for p in v["paths"]:  # every circle of the set: as wide as tall
+            assert p[1] - p[0] == pytest.approx(p[3] - p[2], rel=0.02), p
+        assert len(v["paths"]) >= 7, v["paths"]  # sun, ring, carrier, 4 planets
         _clean(pg)
     finally:
         pg.close()
