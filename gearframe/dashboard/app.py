@@ -25,6 +25,7 @@ import param
 from . import export, plots
 from .layout import SYSTEM_FONT, Fast, LocalFast, Views, btn, named, page
 from .live import SpeedViews
+from .modelviews import equal_scale
 from .nonlinear import BranchState
 from .state import DEVIATION_TEMPLATES, _split_quantity, deviation_templates
 from .svgexport import svg_widgets
@@ -48,7 +49,7 @@ class Explorer(Views, pn.viewable.Viewer):
     # ------------------------------------------------------------------ plots (each usable on its own)
 
     def layout_plot(self) -> hv.Overlay:
-        return plots.layout_sketch(self.model, self._system)
+        return equal_scale(plots.layout_sketch(self.model, self._system))  # circles drawn as circles
 
     def quasi_static_plot(self) -> hv.Layout:
         return plots.quasi_static(self.quasi_static_ds)
@@ -291,7 +292,9 @@ class Explorer(Views, pn.viewable.Viewer):
         """The plot with the selected speed as a red dotted line (a Bokeh Span the tap moves: nothing
         else is sent); a tap (Bokeh's Tap event, ``live.py``) selects the nearest computed speed."""
         f = plots.speed_factor(self.speed_unit)
-        return obj.opts(hooks=[self.live.marker_hook(lambda x: self.select_speed(x / f))])
+        # the plot's own hooks are kept (``opts(hooks=…)`` replaces the list: the readable ticks and the
+        # unaligned frame of plots.HOOKS were lost on these plots until #16 session 6)
+        return obj.opts(hooks=[*plots.HOOKS, self.live.marker_hook(lambda x: self.select_speed(x / f))])
 
     @param.depends("selected_speed", "freq_unit", watch=True)
     def _refresh_selected(self) -> None:

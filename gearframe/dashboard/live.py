@@ -58,7 +58,7 @@ from bokeh.plotting import figure
 
 from ..results import postprocess as pp
 from ..results.model_plots import UM, _color
-from .plots import spectrum_lines, spectrum_xlabel, speed_factor, speed_text
+from .plots import mesh_label, spectrum_lines, spectrum_xlabel, speed_factor, speed_text
 
 __all__ = ["SpeedViews", "spectrum_figure", "dte_figure", "update_spectrum", "update_dte", "in_document",
            "send_columns", "one_message", "skip_unchanged_stylesheets", "SKIP_UNCHANGED_JS"]
@@ -67,12 +67,14 @@ _TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
 
 def _figure(title: str, xlabel: str, ylabel: str, filename: str, **kw: Any) -> Any:
+    # frame_align=False: the frame is not aligned with the other plots of the Sweep column (their
+    # legends and colour bar would narrow it); the legend sits below the plot (#16 session 6)
     fig = figure(title=title, x_axis_label=xlabel, y_axis_label=ylabel, tools=_TOOLS, sizing_mode="stretch_width",
-                 height=300, min_height=280, **kw)
+                 height=330, min_height=280, frame_align=False, **kw)
     for tool in fig.toolbar.tools:  # a named save needs no prompt() (see svgexport.name_save_files)
         if isinstance(tool, SaveTool):
             tool.filename = filename
-    fig.add_layout(Legend(items=[], click_policy="hide"), "right")
+    fig.add_layout(Legend(items=[], click_policy="hide", orientation="horizontal", location="top_left"), "below")
     # y tick labels along the axis: the axis' width is then the labels' line height, the same for
     # every range, so a tap's new y range re-draws the plot without re-laying it out (with horizontal
     # labels "0.5" → "12.5" widens the axis: BokehJS re-computes the plot's layout and sends its
@@ -115,7 +117,7 @@ def spectrum_figure(ds: xr.Dataset, speed: float, shaft_orders: Mapping[str, flo
         sources += [src, labels]
         r = fig.segment(x0="spectrum_order", y0=0.0, x1="spectrum_order", y1="spectrum_amplitude", source=src,
                         line_width=3, line_color=_color(i))
-        fig.legend[0].items.append(LegendItem(label=str(ds.mesh.values[i]), renderers=[r]))
+        fig.legend[0].items.append(LegendItem(label=mesh_label(ds.mesh.values[i]), renderers=[r]))
         fig.add_layout(LabelSet(x="x", y="y", text="text", text_font_size="8pt", text_color=_color(i),
                                 text_baseline="bottom", text_align="left" if i % 2 == 0 else "right",
                                 source=labels))
@@ -158,7 +160,7 @@ def dte_figure(ds: xr.Dataset, speed: float, speed_unit: str = "rad/s") -> tuple
         src = ColumnDataSource({"dte_angle": deg, "dte": np.zeros_like(deg)})
         sources.append(src)
         r = fig.line("dte_angle", "dte", source=src, line_width=2, line_color=_color(i))
-        fig.legend[0].items.append(LegendItem(label=str(m), renderers=[r]))
+        fig.legend[0].items.append(LegendItem(label=mesh_label(m), renderers=[r]))
     fig.add_tools(HoverTool(tooltips=[("angle [deg]", "@dte_angle{0.0}"), ("DTE [µm]", "@dte{0.000}")]))
     update_dte((fig, sources), ds, speed, speed_unit)
     return fig, sources
