@@ -55,7 +55,20 @@ class Explorer(Views, pn.viewable.Viewer):
         return plots.quasi_static(self.quasi_static_ds)
 
     def mode_shape_plot(self, mode: int | None = None) -> hv.Layout:
-        return plots.mode_shape(self.modal_ds, self.selected_mode if mode is None else mode, self._system)
+        """Bending and torsion along each shaft of ``mode`` (default the selected one); with no
+        ``mode`` and a whirl mode picked in the Modal tab, that complex mode at its phase of largest
+        amplitude φ*, Re(ψ e^{iφ*}) (:func:`gearframe.results.mode_layout.largest_phase`)."""
+        from .whirlview import whirl_pick
+
+        pick = whirl_pick(self) if mode is None else None
+        if pick is None:
+            return plots.mode_shape(self.modal_ds, self.selected_mode if mode is None else mode, self._system)
+        from ..results.mode_layout import displacement, largest_phase
+
+        md = self.campbell_ds.isel(speed=pick[0]).sel(mode=[pick[1]])
+        psi = md.shape.values[0]
+        md = md.assign(shape=(md.shape.dims, displacement(psi, largest_phase(psi))[None, :], md.shape.attrs))
+        return plots.mode_shape(md, pick[1], self._system)
 
     def mode_layout_plot(self, mode: int | None = None, phase: float | None = None) -> hv.Layout:
         """The deformed train of ``mode`` (default the selected one) at ``phase`` [rad] (default

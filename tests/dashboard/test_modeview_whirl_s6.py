@@ -271,3 +271,33 @@ def test_static_plot_of_the_picked_whirl_mode(app):
     np.testing.assert_allclose(curves[0].data["modeview_ey"], lay.scale * np.real(psi["y"] * e) * 1e3, atol=1e-9)
     app.whirl_mode = None
     assert app.mode_layout_plot()[0].opts.get("plot").kwargs["title"].startswith(f"Mode {app.selected_mode} (")
+
+
+def test_per_shaft_shapes_of_the_picked_whirl_mode(app):
+    """With a whirl mode picked, the per-shaft plot under the mode view shows that complex mode at the
+    phase of its largest amplitude: Re(ψ e^{iφ}) with φ found by a brute-force search over 0…π
+    (not the closed form −arg(Σψ²)/2 the code uses), normalised by its largest component (1e-4)."""
+    import holoviews as hv
+
+    app.compute_campbell(n_speeds=4, blocking=True)
+    app.whirl_mode = 1
+    bending = app.mode_shape_plot()[0]
+    psi = app.campbell_ds.isel(speed=3).shape.sel(mode=1)
+    grid = np.linspace(0.0, np.pi, 200_001)
+    norms = [np.linalg.norm(np.real(psi.values * np.exp(1j * p))) for p in grid[::1000]]
+    coarse = grid[::1000][int(np.argmax(norms))]
+    fine = grid[np.abs(grid - coarse) < 0.02]
+    best = fine[int(np.argmax([np.linalg.norm(np.real(psi.values * np.exp(1j * p))) for p in fine]))]
+    q = np.real(psi.values * np.exp(1j * best))
+    q = q / np.max(np.abs(q))
+    curve = next(e for e in bending if isinstance(e, hv.Curve) and e.label == "a x")
+    sel = (psi.shaft.values == "a") & (psi.component.values == "x")
+    z = np.array([app._system.node_position[("a", int(n))][2] * 1e3 for n in psi.node.values[sel]])
+    o = np.argsort(z)
+    np.testing.assert_allclose(curve.dimension_values(0), z[o], atol=1e-9)
+    y, ref = curve.dimension_values(1), q[sel][o]
+    np.testing.assert_allclose(y, np.sign(y @ ref) * ref, atol=1e-4)  # φ and φ + π draw the same mode
+    assert np.max(np.abs(curve.dimension_values(1))) > 0.1  # the disk shaft moves in x
+    app.whirl_mode = None
+    real = app.mode_shape_plot()[0]
+    assert real.opts.get("plot").kwargs["title"].startswith(f"Mode {app.selected_mode} (")
