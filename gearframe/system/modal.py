@@ -61,13 +61,13 @@ def _modes(system, want: int | None) -> Modes:
         # deflate the rigid-body modes exactly: eigen-solve on their M-orthogonal complement
         Q, _ = np.linalg.qr(np.column_stack([M @ U, np.eye(M.shape[0])]))
         Q = Q[:, f:]
-        w2, y = scipy.linalg.eigh(Q.T @ K @ Q, Q.T @ M @ Q)
+        w2, y = _dense_pencil(Q.T @ K @ Q, Q.T @ M @ Q)
         w2 = np.concatenate([np.zeros(f), w2])
         phi = np.column_stack([U, Q @ y])
         rigid = np.zeros(w2.size, dtype=bool)
         rigid[:f] = True
     else:
-        w2, phi = scipy.linalg.eigh(K, M)
+        w2, phi = _dense_pencil(K, M)
         rigid = np.zeros(w2.size, dtype=bool)
     freq = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
     strain = np.sum(phi * (K @ phi), axis=0)  # φ_jᵀ K φ_j without an n³ einsum
@@ -76,6 +76,38 @@ def _modes(system, want: int | None) -> Modes:
         rho = (ms.mean_stiffness[:, None] * proj**2 / np.where(strain > 0, strain, np.inf)).T
     rho[rigid] = 0.0
     return Modes(freq, phi, np.clip(rho, 0.0, 1.0), rigid)
+
+
+#: above this ε ω²_max/ω²_min the dense modes also come from the inverted pencil (_dense_pencil);
+#: the catalog models sit at 2e-11 – 2.6e-8, so they keep the plain eigh(K, M) result bit for bit
+SPREAD_TOL = 1e-7
+
+
+def _dense_pencil(K: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """All (ω², Φ) of K φ = ω² M φ (K positive definite: rigid modes already deflated), Φᵀ M Φ = I.
+
+    ``eigh(K, M)`` reduces to C = L⁻¹ K L⁻ᵀ (M = L Lᵀ): each ω² carries an absolute error
+    ≈ ε ω²_max, so the lowest modes lose ε ω²_max/ω²_min of relative accuracy. Nearly massless
+    interior nodes (ω_max ~ 10⁹ Hz) leave nothing of it (a degenerate 103 Hz pair came out 103.37
+    / 118.6 Hz, docs/validation.md "Conditioning of the undamped modes (session 6)"). When that
+    loss exceeds :data:`SPREAD_TOL`, the modes below √(ω²_min ω²_max) come from the inverted pencil
+    M φ = μ K φ, μ = 1/ω² (Cholesky of K: error ≈ ε/ω²_min, accurate at the bottom), the rest from
+    ``eigh(K, M)``. Otherwise (every catalog model) the ``eigh(K, M)`` result is returned as is.
+    """
+    w2, phi = scipy.linalg.eigh(K, M)
+    if w2.size < 2 or w2[-1] <= 0 or (w2[0] > 0 and np.finfo(float).eps * w2[-1] / w2[0] <= SPREAD_TOL):
+        return w2, phi
+    try:
+        mu, z = scipy.linalg.eigh(M, K)  # zᵀ K z = I, zᵀ M z = diag(μ)
+    except np.linalg.LinAlgError:  # K not positive definite: an undetected mechanism; keep eigh(K, M)
+        return w2, phi
+    mu, z = mu[::-1], z[:, ::-1]
+    if mu[0] <= 0:
+        return w2, phi
+    k = int(np.count_nonzero(mu > np.sqrt(mu[0] / w2[-1])))  # below the split √(ω²_min ω²_max)
+    w2 = np.concatenate([1.0 / mu[:k], w2[k:]])
+    phi = np.column_stack([z[:, :k] / np.sqrt(mu[:k]), phi[:, k:]])
+    return w2, phi
 
 
 def _sparse_modes(K: np.ndarray, M: np.ndarray, U: np.ndarray, k: int):
