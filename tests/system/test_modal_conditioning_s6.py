@@ -73,7 +73,7 @@ def test_lateral_pair_holds_from_light_to_practically_massless_shafts(density):
 
 def test_catalog_keeps_plain_eigh_and_matches_the_stiffness_cholesky_reference():
     """single_stage_spur: ε ω²_max/ω²_min = 6.8e-9 < SPREAD_TOL, so its modes are unchanged; below 10 kHz
-    they equal the inverted pencil M φ = μ K φ (an independent factorisation) to 1e-9 (measured 4.3e-11)."""
+    they equal the inverted pencil M φ = μ (K + σM) φ (an independent factorisation) to 1e-9 (measured 6.8e-11)."""
     system = assemble(gf.load("single_stage_spur"))
     md = modal.modes(system)
     el = md.frequency[~md.rigid_body]
