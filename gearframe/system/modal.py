@@ -87,9 +87,10 @@ def _dense_pencil(K: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     """All (ω², Φ) of K φ = ω² M φ (K positive definite: rigid modes already deflated), Φᵀ M Φ = I.
 
     ``eigh(K, M)`` reduces to C = L⁻¹ K L⁻ᵀ (M = L Lᵀ): each ω² carries an absolute error
-    ≈ ε ω²_max, so the lowest modes lose ε ω²_max/ω²_min of relative accuracy. Nearly massless
-    interior nodes (ω_max ~ 10⁹ Hz) leave nothing of it (a degenerate 103 Hz pair came out 103.37
-    / 118.6 Hz, docs/validation.md "Conditioning of the undamped modes (session 6)"). When that
+    up to ε ω²_max, so the lowest modes lose up to ε ω²_max/ω²_min of relative accuracy; the
+    rigid deflation's dense Q (ungraded QᵀMQ) reaches that bound. Nearly massless interior nodes
+    (ω_max ~ 10⁹ Hz) leave nothing of it (a degenerate 103.366 Hz pair came out 103.366 / 118.6 Hz,
+    docs/validation.md "Conditioning of the undamped modes (session 6)"). When that
     loss exceeds :data:`SPREAD_TOL`, the modes below √(ω²_min ω²_max) come from the inverted pencil
     M φ = μ K φ, μ = 1/ω² (Cholesky of K: error ≈ ε/ω²_min, accurate at the bottom), the rest from
     ``eigh(K, M)``. Otherwise (every catalog model) the ``eigh(K, M)`` result is returned as is.
