@@ -60,6 +60,9 @@ def _own_frame(plot: Any, element: Any) -> None:
 #: the hooks of every plot here (a caller adding its own hook passes ``hooks=[*HOOKS, its_hook]``)
 HOOKS = [_readable_ticks, _own_frame]
 
+# x, y margins of the speed curves: a marker at the first or last speed stays whole inside the frame
+# (HoloViews' Curve default has no x margin, which cut the × of a non-converged top speed in half)
+SPEED_PADDING = (0.03, 0.1)
 _KW = dict(responsive=True, show_grid=True, framewise=True, axiswise=True, shared_axes=False, hooks=HOOKS)
 
 #: longest legend label [characters]; longer labels end in "…"
@@ -183,7 +186,7 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
     if selected is not None:
         els.append(hv.VLine(float(selected) * f).opts(color="red", line_dash="dotted", line_width=2))
     return hv.Overlay(els).opts(title=title, xlabel=f"driver speed [{speed_unit}]", ylabel=ylabel,
-                                **legend_below([e.label for e in els], 300), **_KW)
+                                padding=SPEED_PADDING, **legend_below([e.label for e in els], 300), **_KW)
 
 
 def sf_te(ds: xr.Dataset, reference: xr.Dataset | Sequence[xr.Dataset] | None = None,

@@ -67,6 +67,7 @@ def test_instability_and_non_convergence_marked_and_listed_in_the_browser(browse
             np.testing.assert_allclose(ys, ref.sf_te.sel(speed=speeds).max("mesh").values * 1e6, rtol=1e-9)
         assert _legend_column(pg, "contact loss", "sf_speed") == []
         _assert_line_gaps(pg, ref, unstable, late)  # session 6
+        _assert_markers_whole(pg, ref.speed.values)  # session 7
         pg.screenshot(path=str(shots / "dashboard-flags.png"), full_page=True)
         _clean(pg)
     finally:
@@ -109,3 +110,36 @@ def _assert_line_gaps(pg, ref, unstable, late) -> None:
     lo, hi = np.searchsorted(sp, unstable.min()) - 1, np.searchsorted(sp, unstable.max()) + 1
     np.testing.assert_allclose(x, sp[lo:hi + 1], rtol=1e-12)  # 1350 … 1500 rad/s: one stretch
     np.testing.assert_allclose(y, ref.sf_te.isel(mesh=0).values[lo:hi + 1] * 1e6, rtol=1e-9)
+
+
+_MARKERS = """() => { const out = []; const seen = new Set();
+  const walk = (v) => { if (!v || seen.has(v)) return; seen.add(v);
+    if (v.frame && v.model && v.renderer_views && v.model.title && v.model.title.text.includes("against speed")) {
+      const f = v.frame.bbox;
+      for (const rv of v.renderer_views.values()) { const g = rv.glyph;
+        if (!g || !g.sx || !g.model || (g.model.type || g.model.constructor.name) !== "Scatter" || !rv.model.visible) continue;
+        const size = g.model.size, px = typeof size === "number" ? size : (size && size.value) || 0;
+        out.push({title: v.model.title.text, frame: [f.x0, f.x1, f.y0, f.y1], size: px,
+                  sx: Array.from(g.sx), sy: Array.from(g.sy)}); } }
+    for (const c of v.child_views || []) walk(c);
+    if (typeof v.children === "function") for (const c of v.children()) walk(c); };
+  for (const v of Object.values(window.Bokeh.index)) walk(v);
+  return out; }"""
+
+
+def _assert_markers_whole(pg, speeds) -> None:
+    """Every flag marker (×, ■: 11 px) and dot of the speed plots lies whole inside its plot's frame,
+    also at the first and last speed (session 7: the × of a non-converged 1600 rad/s, the top speed,
+    was cut in half by the frame's right edge: HoloViews' Curve default has no x margin)."""
+    marks = pg.evaluate(_MARKERS)
+    big = [m for m in marks if m["size"] >= 10]
+    assert len(big) >= 4, [(m["title"], m["size"]) for m in marks]  # × and ■ on SF(DTE), SF(te_total), DF
+    assert any(len(m["sx"]) == len(speeds) for m in marks)  # the dots: one per speed, first and last included
+    for m in marks:
+        x0, x1, y0, y1 = m["frame"]
+        half = m["size"] / 2
+        for sx, sy in zip(m["sx"], m["sy"]):
+            if sx != sx or sy != sy:  # NaN: a dot at a speed without a value
+                continue
+            assert x0 <= sx - half and sx + half <= x1, (m["title"], m["size"], sx, (x0, x1))
+            assert y0 <= sy - half and sy + half <= y1, (m["title"], m["size"], sy, (y0, y1))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import holoviews as hv
 import numpy as np
+import pytest
 import xarray as xr
 from bokeh.models import DataRange1d, Legend, NoOverlap
 
@@ -98,3 +99,17 @@ def test_equal_scale_gives_bokeh_the_ranges():
     fig = hv.render(equal_scale(ov))
     assert isinstance(fig.x_range, DataRange1d) and isinstance(fig.y_range, DataRange1d)
     assert fig.match_aspect is True and fig.aspect_scale == 1.0 and fig.frame_align is False
+
+
+def test_speed_curves_keep_a_margin_at_the_first_and_last_speed():
+    # session 7: the x range ended at the last speed, so a marker there (the × of a non-converged top
+    # speed) was cut in half by the frame. Margin: 3 % of the speed span each side, in both units; an
+    # 11 px marker needs 5.5 px, i.e. ≥ 2.2 % of the narrowest frame of the layout tests (250 px).
+    ds = _ds()
+    for fn, unit, f in ((plots.sf_te, "rad/s", 1.0), (plots.dynamic_factor, "rad/s", 1.0),
+                        (plots.sf_te, "rpm", 30 / np.pi)):
+        fig = hv.render(fn(ds, selected=200.0, speed_unit=unit))
+        lo, hi = 100.0 * f, 300.0 * f
+        assert fig.x_range.start == pytest.approx(lo - 0.03 * (hi - lo), rel=1e-9)
+        assert fig.x_range.end == pytest.approx(hi + 0.03 * (hi - lo), rel=1e-9)
+        assert 5.5 / 250 < plots.SPEED_PADDING[0]
