@@ -12,6 +12,7 @@ import panel as pn
 import param
 
 from . import planetary, whirlview
+from .modelviews import FIT_TABLE, table_titles
 from .state import ExplorerState
 from .svgexport import BACKENDS, BackendPane
 
@@ -31,6 +32,9 @@ _TOGGLE_CSS = """
 
 #: the assembly summary (monospace columns) wraps inside its box instead of running off its right edge
 _SUMMARY_CSS = ":host pre { white-space: pre-wrap; overflow-wrap: anywhere; overflow-x: hidden; margin: 0; }"
+
+#: the Modal tab's table column [px]: the mode view beside it keeps ≥ 400 px at a 1280 px window
+MODE_TABLE_WIDTH = 480
 
 #: narrowest plot of the Sweep tab [px] (defect 8: plots side by side were squeezed to 40 px frames)
 MIN_PLOT_WIDTH = 440
@@ -136,14 +140,15 @@ class Views(ExplorerState):
         if self.modal_ds is None:
             return pn.pane.Markdown("No model loaded.")
         whirl = self.campbell_ds is not None and "shape" in self.campbell_ds  # room for the whirl table below
-        table = pn.widgets.Tabulator(self.modal_table(), show_index=False, height=300 if whirl else 560, selectable=1,
+        df = self.modal_table()
+        table = pn.widgets.Tabulator(df, show_index=False, height=300 if whirl else 560, selectable=1,
                                      disabled=True, sizing_mode="stretch_width", css_classes=["gf-modal-table"],
                                      selection=[int(self.selected_mode)] if whirlview.whirl_pick(self) is None
-                                     else [], theme="simple")  # a whirl mode drawn: any row draws its real mode
+                                     else [], theme="simple", **FIT_TABLE, **table_titles(df.columns))  # a whirl mode drawn: any row draws its real mode
         table.param.watch(self._on_mode_pick, "selection")
         return pn.Column(
             pn.Row(pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)",
-                             table, whirlview.whirl_section(self), width=560),
+                             table, whirlview.whirl_section(self), width=MODE_TABLE_WIDTH),
                    self.mode_layout_view(), sizing_mode="stretch_width"),
             self.hv_pane(self.mode_shape_plot(), min_height=560, css_classes=["gf-mode-shape"]),
             sizing_mode="stretch_width")
@@ -161,7 +166,8 @@ class Views(ExplorerState):
                           title=whirlview.whirl_title(self.campbell_ds, *pick, self.speed_unit))
         self.mode_view = mv
         return pn.Column(
-            pn.Row(mv.player, pn.pane.Markdown("side view along", margin=(14, 5, 0, 20)), mv.direction),
+            mv.player,  # its own row: the mode view fits next to the table at 1280 px (was 600 px wide)
+            pn.Row(pn.pane.Markdown("side view along", margin=(14, 5, 0, 10)), mv.direction),
             pn.pane.Markdown(mv.caption(), css_classes=["gf-mode-caption"], sizing_mode="stretch_width"),
             mv.side_pane, mv.end_pane,
             sizing_mode="stretch_width", css_classes=["gf-mode-layout"])

@@ -66,6 +66,33 @@ def mesh_orders(mr: xr.Dataset) -> dict[str, float]:
     return {str(m): float(o) * 2 * np.pi for m, o in zip(mr.mesh.values, mr.mesh_frequency_per_speed.values)}
 
 
+#: Tabulator options of the mode tables: every column inside the table's width, headers wrapped,
+#: no sort arrows (at the default 'fit_data_table' the critical-speed column lay beyond the
+#: table's column, its header cut to "critical speed sta…"; the arrows took 25 px of every header).
+#: A word longer than its column (a long mesh name) breaks.
+FIT_TABLE = dict(layout="fit_columns", sortable=False, stylesheets=[
+    ".tabulator .tabulator-header .tabulator-col .tabulator-col-content .tabulator-col-title"
+    " { white-space: normal !important; text-overflow: clip !important; overflow-wrap: anywhere; font-size: 12px; }"])
+
+_SHORT = (("frequency [", "f ["), ("rigid body", "rigid"), ("critical speed ", "Ω crit "), ("damping ratio ζ", "ζ"),
+          ("log dec δ", "δ"))
+
+
+def table_titles(columns: Any) -> dict[str, dict[str, Any]]:
+    """Tabulator ``titles``, ``header_tooltips`` and ``widths`` of a mode table: short headers that
+    fit a narrow column ("f [Hz]", "Ω crit <mesh> [unit]"), the full column name as the tooltip,
+    narrow fixed widths for mode, frequency and rigid-body flag (the mesh columns share the rest).
+    The DataFrame (and its downloads) keep the full names."""
+    titles = {}
+    for c in map(str, columns):
+        t = c
+        for long, short in _SHORT:
+            t = t.replace(long, short)
+        titles[c] = t
+    widths = {c: w for c, w in (("mode", 50), ("frequency [Hz]", 76), ("rigid body", 54)) if c in titles}
+    return {"titles": titles, "header_tooltips": {c: c for c in titles}, "widths": widths}
+
+
 def modal_table(md: xr.Dataset, mr: xr.Dataset | None = None, speed_unit: str = "rad/s") -> pd.DataFrame:
     """Frequencies [Hz], rigid-body flags, strain-energy share per mesh [%] and the tooth critical
     speed per mesh: Ω_c = 2π f_α / order (the 1st mesh harmonic meets mode α), in ``speed_unit``."""
