@@ -23,7 +23,7 @@ SYSTEM_FONT = ('system-ui, -apple-system, "Segoe UI", Roboto, "Helvetica Neue", 
                '"Liberation Sans", Arial, sans-serif')
 
 #: selected toggle buttons are filled with the accent colour, others outlined
-_TOGGLE_CSS = """
+TOGGLE_CSS = """
 :host .bk-btn-group .bk-btn.bk-active { background-color: #0072B2 !important; color: white !important;
   font-weight: 600; border-color: #0072B2 !important; }
 :host .bk-btn-group .bk-btn { border: 1px solid #0072B2; }
@@ -75,7 +75,7 @@ def _label(text: str) -> pn.pane.Markdown:
 
 
 def _toggle(p: param.Parameter, css: str) -> Any:
-    return pn.widgets.RadioButtonGroup.from_param(p, name="", stylesheets=[_TOGGLE_CSS], css_classes=[css],
+    return pn.widgets.RadioButtonGroup.from_param(p, name="", stylesheets=[TOGGLE_CSS], css_classes=[css],
                                                   sizing_mode="stretch_width")
 
 
@@ -167,7 +167,7 @@ class Views(ExplorerState):
         self.mode_view = mv
         return pn.Column(
             mv.player,  # its own row: the mode view fits next to the table at 1280 px (was 600 px wide)
-            pn.Row(pn.pane.Markdown("side view along", margin=(14, 5, 0, 10)), mv.direction),
+            pn.Row(pn.pane.HTML("side view along", margin=(12, 5, 0, 10), width=115), mv.direction),
             pn.pane.Markdown(mv.caption(), css_classes=["gf-mode-caption"], sizing_mode="stretch_width"),
             mv.side_pane, mv.end_pane,
             sizing_mode="stretch_width", css_classes=["gf-mode-layout"])

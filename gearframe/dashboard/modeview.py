@@ -94,7 +94,7 @@ def layout_overlays(lay: ml.ModeLayout, phase: float, direction: str = "x",
                      ylabel=f"{direction} [mm]",
                      xlim=_lim(ml.side_view(lay, None, direction), "z", pad),
                      ylim=_lim(ml.side_view(lay, None, direction), "c", pad), **_KW)  # not isotropic: fills the frame
-    end = end.opts(title=f"{head}: end view (x–y), markers turn by s·θz", xlabel="x [mm]", ylabel="y [mm]",
+    end = end.opts(title=f"{head}: end view (x–y)", xlabel="x [mm]", ylabel="y [mm]",
                    xlim=_lim(ml.end_view(lay, None), "x", pad), ylim=_lim(ml.end_view(lay, None), "y", pad), data_aspect=1, **_KW)  # round circles
     return side, end
 
@@ -123,7 +123,7 @@ class ModeView:
         shapes (``gf.campbell(…, shapes=True).isel(speed=i)``); ``title``: the figures' head (default
         "Mode k (f Hz)"); ``orbits``: draw each shaft node's orbit and its moving position in the end
         view (default: when the mode whirls, :func:`~gearframe.results.mode_layout.is_whirl`)."""
-        from .layout import named
+        from .layout import TOGGLE_CSS, named
 
         self.layout = ml.mode_layout(md, mode, system, fraction)
         self.orbits = ml.is_whirl(self.layout) if orbits is None else bool(orbits)
@@ -131,6 +131,7 @@ class ModeView:
                             interval=250, loop_policy="loop", show_loop_controls=False, width=320,
                             css_classes=["gf-mode-player"])
         self.direction = pn.widgets.RadioButtonGroup(options=["x", "y"], value=direction, width=120,
+                                                     stylesheets=[TOGGLE_CSS],
                                                      css_classes=["gf-mode-direction"])
         self.sources: dict[tuple[int, str], Any] = {}  # (id of the figure, part) -> ColumnDataSource
         from bokeh.models import DataRange1d, Range1d
@@ -143,7 +144,7 @@ class ModeView:
                                         f"{direction} [mm]", output_backend, css_classes=["gf-mode-side"],
                                         x_range=Range1d(*_lim(side, "z", self._pad)),
                                         y_range=Range1d(*_lim(side, "c", self._pad)))
-        self.end_figure = self._figure(f"{head}: end view (x–y), markers turn by s·θz", "x [mm]", "y [mm]",
+        self.end_figure = self._figure(f"{head}: end view (x–y)", "x [mm]", "y [mm]",
                                        output_backend, match_aspect=True, css_classes=["gf-mode-end"])
         end = {**ml.end_view(lay, None), **ml.nodes_view(lay, None)}
         (x0, x1), (y0, y1) = _lim(end, "x", self._pad), _lim(end, "y", self._pad)
@@ -255,5 +256,6 @@ class ModeView:
         orbit = "; thin lines: each node's orbit over a cycle, dots: the nodes now" if self.orbits else ""
         return (f"Deformed train of {self.head[0].lower()}{self.head[1:]}: grey undeformed, colour deformed{orbit}; "
                 f"the largest displacement is {100 * lay.fraction:g} % of the layout size "
-                f"({lay.size * MM:.0f} mm), scale s = {lay.scale * MM:.4g} mm per unit of the mode; "
+                f"({lay.size * MM:.0f} mm), scale s = {lay.scale * MM:.4g} mm per unit of the mode (in the end "
+                f"view the radial markers turn by s·θz); "
                 f"φ* = {np.degrees(lay.phase_max):.1f}°.")

@@ -101,7 +101,7 @@ def whirl_section(app: Any) -> pn.Column:
                                  formatters=fmt, sizing_mode="stretch_width", css_classes=["gf-whirl-table"],
                                  selection=[] if pick is None else [pick[1]], **FIT_TABLE, **table_titles(df.columns))
     table.param.watch(lambda e: e.new and app.param.update(whirl_mode=int(e.new[0])), "selection")
-    return pn.Column(head, pn.Row(speed, go, pn.panel(app.campbell_status_view)),
+    return pn.Column(head, pn.Row(go, pn.panel(app.campbell_status_view)), speed,  # one row: 500 px, past the column
                      pn.pane.Markdown("Click a row: the mode view draws that complex mode, each node's orbit "
                                       "in the end view (forward whirl turns with the spin, backward against it)."),
                      table, css_classes=["gf-whirl"], sizing_mode="stretch_width")

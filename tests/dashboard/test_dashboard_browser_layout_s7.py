@@ -15,7 +15,7 @@ import pytest
 
 from .test_dashboard_browser import _clean, _tab, open_logged_page, server, shots  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
-from .test_dashboard_browser_layout_s5 import _wait
+from .test_dashboard_browser_layout_s5 import _STYLE, _wait
 
 pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
 
@@ -78,6 +78,17 @@ def test_modal_table_shows_the_critical_speeds_inside_its_column(browser, server
         for css in (".gf-mode-side", ".gf-mode-end", ".gf-mode-caption"):
             box = pg.locator(css).first.bounding_box()
             assert box and box["x"] + box["width"] <= width + 1 and box["width"] >= 380, (css, box)
+        # the side view's x/y switch: the selected direction filled like the other toggles (was grey on grey),
+        # its label on the same line
+        buttons = pg.locator(".gf-mode-direction .bk-btn")
+        styles = [buttons.nth(i).evaluate(_STYLE) for i in range(buttons.count())]
+        active = [b for b in styles if b["active"]]
+        assert [b["text"] for b in active] == ["x"] and len(styles) == 2, styles
+        other = next(b for b in styles if not b["active"])
+        assert other["bg"] != active[0]["bg"] and other["color"] != active[0]["color"], styles
+        lab = pg.get_by_text("side view along", exact=True).first.bounding_box()
+        mid = (lab["y"] + lab["height"] / 2, (active[0]["y0"] + active[0]["y1"]) / 2)
+        assert abs(mid[0] - mid[1]) <= 8 and lab["x"] + lab["width"] <= min(b["x0"] for b in styles) + 1, (lab, styles)
         pg.screenshot(path=str(shots / f"dashboard-modal-type-a-{width}.png"))
         _clean(pg)
     finally:

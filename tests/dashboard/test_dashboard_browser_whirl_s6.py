@@ -143,5 +143,12 @@ def test_whirl_mode_picked_at_a_speed_is_drawn_and_steps(pg, shots, reference): 
         assert orbit["a"][3] == pytest.approx(dots["a"][k], abs=1e-6) and orbit["b"][3] == pytest.approx(
             dots["b"][k], abs=1e-6), n
     pg.wait_for_timeout(1000)
+    # session 7: the whirl controls stay in the table's column (the button beside the speed box ran
+    # 60 px into the side view and covered its y label)
+    column = pg.locator(".gf-modal-table").first.bounding_box()
+    side = pg.locator(".gf-mode-side").first.bounding_box()
+    for css in (".gf-whirl-go", ".gf-whirl-speed", ".gf-whirl-table"):
+        box = pg.locator(css).first.bounding_box()
+        assert box["x"] + box["width"] <= column["x"] + column["width"] + 1 < side["x"] + 1, (css, box, column, side)
     pg.screenshot(path=str(shots / "dashboard-modeview-whirl.png"), full_page=True)
     _clean(pg)
