@@ -143,7 +143,7 @@ def unstable_stretches(x: np.ndarray, y: np.ndarray, solved: np.ndarray,
     return np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
 
 
-def _flag_marks(ds: xr.Dataset, var: str, scale: float, f: float, xd: str, yd: str) -> list[hv.Scatter]:
+def _flag_marks(ds: xr.Dataset, var: str, scale: float, f: float, xd: Any, yd: Any) -> list[hv.Scatter]:
     """One marker per flagged speed at the top of the meshes' values there (the dataset's values:
     a non-converged speed's last iterate too), each kind its own shape and colour."""
     yall = ds[var].values * scale
@@ -164,8 +164,9 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
               selected: float | None = None, speed_unit: str = "rad/s", dim: str = "") -> hv.Overlay:
     """Speed curves: solid through the stable solutions, dashed through unstable ones, a gap at
     non-converged speeds; earlier runs dashed/dotted (gaps alike); flagged speeds marked."""
-    f = speed_factor(speed_unit)
-    xd, yd = "sf_speed", dim or var
+    f = speed_factor(speed_unit)  # dimension names are the data columns; their labels head the hover tooltips
+    xd = hv.Dimension("sf_speed", label=f"driver speed [{speed_unit}]")
+    yd = hv.Dimension(dim or var, label=ylabel)
     els: list[Any] = []
     sp = ds.speed.values * f
     solved, unstable = solution_masks(ds)
@@ -178,10 +179,12 @@ def _per_mesh(ds: xr.Dataset, var: str, scale: float, others: Sequence[xr.Datase
             els.append(hv.Curve(unstable_stretches(sp, y, solved, unstable), xd, yd).opts(
                 color=_color(i), line_width=2, line_dash="dashed"))
         for k, o in enumerate(others):
-            if var in o and mesh in o.mesh.values:
-                els.append(hv.Curve((o.speed.values * f, solution_curve(o, var, mesh, scale)), xd, yd,
-                                    label=legend_text(f"{mesh_label(mesh)} {_run_label(o, f'run {k + 1}')}")).opts(
-                    color=_color(i), line_dash=["dashed", "dotted", "dashdot"][k % 3], alpha=0.75))
+            if var in o and mesh in o.mesh.values:  # the cut legend names the run, the hover the whole label
+                xs, full = o.speed.values * f, f"{mesh} {o.attrs.get('label', f'run {k + 1}')}"
+                els.append(hv.Curve((xs, solution_curve(o, var, mesh, scale), np.full(xs.size, full)), xd,
+                                    [yd, "run"], label=legend_text(f"{mesh_label(mesh)} {_run_label(o, f'run {k + 1}')}")
+                                    ).opts(color=_color(i), line_dash=["dashed", "dotted", "dashdot"][k % 3], alpha=0.75,
+                                           tools=["hover"]))
     els.extend(_flag_marks(ds, var, scale, f, xd, yd))
     if selected is not None:
         els.append(hv.VLine(float(selected) * f).opts(color="red", line_dash="dotted", line_width=2))

@@ -113,3 +113,21 @@ def test_speed_curves_keep_a_margin_at_the_first_and_last_speed():
         assert fig.x_range.start == pytest.approx(lo - 0.03 * (hi - lo), rel=1e-9)
         assert fig.x_range.end == pytest.approx(hi + 0.03 * (hi - lo), rel=1e-9)
         assert 5.5 / 250 < plots.SPEED_PADDING[0]
+
+
+def test_reference_curves_hover_the_whole_run_label():
+    # session 7: the legend cuts a kept run's label to 28 characters; its hover shows the whole label
+    # (what changed: solver, damping, torque, deviations) and the tooltips name quantity and unit
+    from bokeh.models import HoverTool
+
+    label = "#1 ism/auto, ζ=0.05, T=1500, no deviations"
+    for fn, unit in ((plots.sf_te, "rad/s"), (plots.dynamic_factor, "rpm")):
+        fig = hv.render(fn(_ds(LONG), reference=[_ds(LONG, label=label)], speed_unit=unit))
+        runs = [r for r in fig.renderers if "run" in getattr(r, "data_source", None).data]
+        assert len(runs) == 1
+        assert set(runs[0].data_source.data["run"]) == {f"{LONG} {label}"}
+        hover = [t for t in fig.tools if isinstance(t, HoverTool) and runs[0] in t.renderers]
+        assert len(hover) == 1 and ("run", "@{run}") in hover[0].tooltips, [t.tooltips for t in hover]
+        assert hover[0].tooltips[0] == (f"driver speed [{unit}]", "@{sf_speed}"), hover[0].tooltips
+        legend = [i.label["value"] for lg in _legends(fig)["below"] for i in lg.items]
+        assert all(len(x) <= plots.LEGEND_CHARS for x in legend), legend

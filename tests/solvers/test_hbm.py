@@ -199,4 +199,9 @@ def test_unstable_orbit_with_a_multiplier_below_minus_one_doubles_its_period() -
     assert abs(dte[0] - w @ s.response[:, 0]) < 1e-3 * abs(dte[0])
     late = dte[-10:]
     assert np.abs(np.diff(late)).min() > 0.15 * np.abs(late).mean()  # alternates: not period 1
-    np.testing.assert_allclose(late[2:], late[:-2], rtol=0.05)  # (close to) period 2
+    # dominated by period 2: what is left after a shift by two periods is small beside the alternation.
+    # Which attractor the trajectory reaches depends on round-off: with OpenBLAS's SkylakeX kernels a
+    # period-2 orbit (late[2:] = late[:-2] within 5 %); with its Haswell kernels (AMD EPYC) a steady
+    # orbit that alternates with a 6 % modulation (left/alternation 0.168 after 150, 300 and 600 periods)
+    left, alternation = np.abs(late[2:] - late[:-2]).max(), np.abs(np.diff(late)).min()
+    assert left < 0.3 * alternation, (left, alternation)

@@ -77,8 +77,10 @@ def test_streamed_run_equals_the_full_one(monkeypatch):
     assert exc.meshes[0].cell_vectors is None
     for name in ("dte", "te_total", "mesh_force", "te_under_load"):
         a, b = ds[name].values, ref[name].values
-        # the streamed (affine) excitations differ from the 12-component ones by ~1e-11 (see below)
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-11 * np.abs(b).max(), err_msg=name)
+        # the streamed (affine) excitations differ from the 12-component ones by ~1e-11 (see below);
+        # measured 1.07e-11 of the largest value with OpenBLAS's Haswell kernels (AMD EPYC), below
+        # 1e-11 with its SkylakeX ones
+        np.testing.assert_allclose(a, b, rtol=0, atol=5e-11 * np.abs(b).max(), err_msg=name)
     assert ds.sf_te.values == pytest.approx(ref.sf_te.values, rel=1e-10)
 
 
@@ -114,8 +116,9 @@ def test_one_repetition_per_mesh_equals_the_whole_base_period():
     for s, (blk, one, ref) in enumerate(zip(tiled, whole, full)):
         for name in PER_SAMPLE:
             scale = np.abs(getattr(one, name)).max()
-            # round-off of the condensed supports: 2.3e-12 relative measured on te_under_load
-            np.testing.assert_allclose(getattr(blk, name), getattr(one, name), rtol=1e-11, atol=1e-12 * scale,
+            # round-off of the condensed supports: 2.3e-12 relative measured on te_under_load with
+            # OpenBLAS's SkylakeX kernels, 1.4e-11 with its Haswell ones (AMD EPYC)
+            np.testing.assert_allclose(getattr(blk, name), getattr(one, name), rtol=5e-11, atol=5e-12 * scale,
                                        err_msg=f"{s} {name}")
             # the affine and the 12-component solvers: two equivalent formulas whose round-off differs
             # by up to 4e-11 here (V_i = M_i × n from coordinates of 0.3 m: the 12-component path's
