@@ -32,6 +32,18 @@ from gearframe.dashboard.modeview import PHASES, ModeView, layout_overlays
 from gearframe.dashboard.svgexport import BackendPane
 
 
+def _in_place_step(view: ModeView, steps: list[float]) -> float:
+    """Median time [s] of one phase step of ``view`` rendered in a document (sources updated in place)."""
+    doc = Document()
+    doc.add_root(pn.Column(view.side_pane, view.end_pane).get_root(doc))
+    times = []
+    for deg in steps:
+        t0 = time.perf_counter()
+        view.player.value = deg
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
 def main(system: str = "type_a_spur", mode: int = 28) -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     hv.extension("bokeh")
@@ -48,14 +60,7 @@ def main(system: str = "type_a_spur", mode: int = 28) -> None:
         side.object, end.object = layout_overlays(mv.layout, math.radians(deg))
         rebuild.append(time.perf_counter() - t0)
 
-    doc2 = Document()
-    doc2.add_root(pn.Column(mv.side_pane, mv.end_pane).get_root(doc2))
-    in_place = []
-    for deg in steps:
-        t0 = time.perf_counter()
-        mv.player.value = deg
-        in_place.append(time.perf_counter() - t0)
-    a, b = statistics.median(rebuild), statistics.median(in_place)
+    a, b = statistics.median(rebuild), _in_place_step(mv, steps)
     print(f"{system} mode {mode} ({mv.layout.frequency:.1f} Hz); load average {os.getloadavg()[0]:.1f}; "
           f"one phase step, server side, median of {len(steps)}: rebuild {a:.3f} s, in place {b:.3f} s, "
           f"ratio {a / b:.1f}x")
@@ -66,14 +71,7 @@ def main(system: str = "type_a_spur", mode: int = 28) -> None:
     cb = campbell(st.model, [hi], modes=12, shapes=True)
     k = int(next(i for i, w in enumerate(cb.whirl.values[0]) if w != "none"))
     wv = ModeView(cb.isel(speed=0), k, st._system)
-    doc3 = Document()
-    doc3.add_root(pn.Column(wv.side_pane, wv.end_pane).get_root(doc3))
-    whirl = []
-    for deg in steps:
-        t0 = time.perf_counter()
-        wv.player.value = deg
-        whirl.append(time.perf_counter() - t0)
-    c = statistics.median(whirl)
+    c = _in_place_step(wv, steps)
     print(f"whirl mode {k} at {hi:g} rad/s ({cb.whirl.values[0][k]}, {wv.layout.frequency:.1f} Hz, orbits of "
           f"{len(wv.sources) and sum(p.startswith('orbit') for _, p in wv.sources)} nodes): in place {c:.3f} s, "
           f"{c / b:.2f}x the real mode's step")

@@ -25,13 +25,14 @@ pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
 
 MODE = 3  # single_stage_spur, 567.7 Hz: bending and torsion of both shafts
 
-_PART = """([title, part]) => { const out = [];
+#: the columns ``xs``, ``ys`` of the data sources labelled ``part`` in the plots titled ``title``, as a/b
+_PART = """([title, part, xs, ys]) => { const out = [];
     for (const doc of window.Bokeh.documents) for (const m of doc.all_models) {
         if (!m.title || typeof m.title.text !== "string" || !m.title.text.includes(title) || !m.renderers) continue;
         for (const r of m.renderers) { const s = r.data_source; if (!s || !s.data) continue;
             const d = s.data; const get = (c) => d instanceof Map ? d.get(c) : d[c];
             const p = get("part"); if (!p || p[0] !== part) continue;
-            out.push({z: Array.from(get("modeview_z")), c: Array.from(get("modeview_c"))}); } }
+            out.push({a: Array.from(get(xs)), b: Array.from(get(ys))}); } }
     return out; }"""
 
 #: the value of the newest player (a replaced view's models may linger in the document for a while)
@@ -72,8 +73,8 @@ def _expected(reference, phase: float) -> list[tuple[float, float, float]]:
 
 
 def _drawn(pg, part: str = "shaft input") -> dict:
-    found = pg.evaluate(_PART, [f"Mode {MODE} (", part])
-    return found[-1] if found else None
+    found = pg.evaluate(_PART, [f"Mode {MODE} (", part, "modeview_z", "modeview_c"])
+    return {"z": found[-1]["a"], "c": found[-1]["b"]} if found else None
 
 
 def _matches(pg, reference, phase: float, tol: float = 1e-6) -> bool:

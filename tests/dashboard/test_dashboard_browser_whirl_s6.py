@@ -23,29 +23,11 @@ from gearframe.results.mode_layout import mode_layout
 
 from .test_dashboard_browser import _clean, _tab, open_logged_page, server, shots  # noqa: F401
 from .test_dashboard_browser_issue16 import browser  # noqa: F401
+from .test_dashboard_browser_modeview_s5 import _PART, _PLAYER, pg  # noqa: F401
 
 pytestmark = [pytest.mark.timeout(600), pytest.mark.browser, pytest.mark.slow]
 
 SPEED, MODE = 6, 3  # 960 rad/s (index 6 of 0 … 1600 in 11 speeds), mode 3: 593 Hz, forward whirl
-
-_PART = """([title, part, xs, ys]) => { const out = [];
-    for (const doc of window.Bokeh.documents) for (const m of doc.all_models) {
-        if (!m.title || typeof m.title.text !== "string" || !m.title.text.includes(title) || !m.renderers) continue;
-        for (const r of m.renderers) { const s = r.data_source; if (!s || !s.data) continue;
-            const d = s.data; const get = (c) => d instanceof Map ? d.get(c) : d[c];
-            const p = get("part"); if (!p || p[0] !== part) continue;
-            out.push({a: Array.from(get(xs)), b: Array.from(get(ys))}); } }
-    return out; }"""
-
-_PLAYER = """() => { let v = null; for (const doc of window.Bokeh.documents) for (const m of doc.all_models)
-    if (m.type && m.type.includes("DiscretePlayer")) v = m.value; return v; }"""
-
-
-@pytest.fixture(scope="module")
-def pg(browser, server):  # noqa: F811
-    p = open_logged_page(browser, server, {"width": 1600, "height": 1100}, 120_000)
-    yield p
-    p.close()
 
 
 @pytest.fixture(scope="module")
@@ -82,12 +64,12 @@ def _expected(reference, step_deg: float) -> dict[str, np.ndarray]:
             "z": (p[:, 2] + s * q["z"]) * 1e3}
 
 
-def _drawn(pg, reference, part: str, xs: str, ys: str):
+def _drawn(pg, reference, part: str, xs: str, ys: str):  # noqa: F811 (the page, not the fixture)
     found = pg.evaluate(_PART, [_title(reference), part, xs, ys])
     return found[-1] if found else None
 
 
-def _matches(pg, reference, step_deg: float, tol: float = 1e-6) -> bool:
+def _matches(pg, reference, step_deg: float, tol: float = 1e-6) -> bool:  # noqa: F811
     dots = _drawn(pg, reference, "nodes shaft input", "modeview_ex", "modeview_ey")
     side = _drawn(pg, reference, "shaft input", "modeview_z", "modeview_c")
     still = _drawn(pg, reference, "undeformed shaft input", "modeview_z", "modeview_c")
