@@ -12,7 +12,7 @@ import panel as pn
 import param
 
 from . import planetary, whirlview
-from .modelviews import FIT_TABLE, table_titles
+from .modelviews import mode_table_options
 from .state import ExplorerState
 from .svgexport import BACKENDS, BackendPane
 
@@ -33,7 +33,7 @@ TOGGLE_CSS = """
 #: the assembly summary (monospace columns) wraps inside its box instead of running off its right edge
 _SUMMARY_CSS = ":host pre { white-space: pre-wrap; overflow-wrap: anywhere; overflow-x: hidden; margin: 0; }"
 
-#: the Modal tab's table column [px]: the mode view beside it keeps ≥ 400 px at a 1280 px window
+#: the Modal tab's table column [px]: the mode view beside it keeps ≥ 380 px at a 1280 px window
 MODE_TABLE_WIDTH = 480
 
 #: narrowest plot of the Sweep tab [px] (defect 8: plots side by side were squeezed to 40 px frames)
@@ -143,8 +143,9 @@ class Views(ExplorerState):
         df = self.modal_table()
         table = pn.widgets.Tabulator(df, show_index=False, height=300 if whirl else 560, selectable=1,
                                      disabled=True, sizing_mode="stretch_width", css_classes=["gf-modal-table"],
+                                     # a whirl mode drawn: no row selected, so any row draws its real mode
                                      selection=[int(self.selected_mode)] if whirlview.whirl_pick(self) is None
-                                     else [], theme="simple", **FIT_TABLE, **table_titles(df.columns))  # a whirl mode drawn: any row draws its real mode
+                                     else [], theme="simple", **mode_table_options(df.columns))
         table.param.watch(self._on_mode_pick, "selection")
         return pn.Column(
             pn.Row(pn.Column(f"#### {self.modal_ds.mode.size} modes of the time-averaged system (click a row)",

@@ -66,23 +66,23 @@ def mesh_orders(mr: xr.Dataset) -> dict[str, float]:
     return {str(m): float(o) * 2 * np.pi for m, o in zip(mr.mesh.values, mr.mesh_frequency_per_speed.values)}
 
 
-#: Tabulator options of the mode tables: every column inside the table's width, headers wrapped,
-#: no sort arrows (at the default 'fit_data_table' the critical-speed column lay beyond the
-#: table's column, its header cut to "critical speed sta…"; the arrows took 25 px of every header).
-#: A word longer than its column (a long mesh name) breaks.
-FIT_TABLE = dict(layout="fit_columns", sortable=False, stylesheets=[
-    ".tabulator .tabulator-header .tabulator-col .tabulator-col-content .tabulator-col-title"
-    " { white-space: normal !important; text-overflow: clip !important; overflow-wrap: anywhere; font-size: 12px; }"])
+#: the table's headers wrap (a word longer than its column, a long mesh name, breaks)
+_WRAPPED_HEADERS = (".tabulator .tabulator-header .tabulator-col .tabulator-col-content .tabulator-col-title"
+                    " { white-space: normal !important; text-overflow: clip !important; overflow-wrap: anywhere;"
+                    " font-size: 12px; }")
 
 _SHORT = (("frequency [", "f ["), ("rigid body", "rigid"), ("critical speed ", "Ω crit "), ("damping ratio ζ", "ζ"),
           ("log dec δ", "δ"))
 
 
-def table_titles(columns: Any) -> dict[str, dict[str, Any]]:
-    """Tabulator ``titles``, ``header_tooltips`` and ``widths`` of a mode table: short headers that
-    fit a narrow column ("f [Hz]", "Ω crit <mesh> [unit]"), the full column name as the tooltip,
-    narrow fixed widths for mode, frequency and rigid-body flag (the mesh columns share the rest).
-    The DataFrame (and its downloads) keep the full names."""
+def mode_table_options(columns: Any) -> dict[str, Any]:
+    """Tabulator options of a mode table (real or whirl modes) with these ``columns``: every column
+    inside the table's width (``fit_columns``; at the default 'fit_data_table' the critical-speed
+    column lay beyond the table's column, its header cut to "critical speed sta…"), wrapped headers,
+    no sort arrows (they took 25 px of every header), short titles that fit a narrow column
+    ("f [Hz]", "Ω crit <mesh> [unit]") with the full column name as the header tooltip, narrow fixed
+    widths for mode, frequency and rigid-body flag (the mesh columns share the rest). The DataFrame
+    (and its downloads) keep the full names."""
     titles = {}
     for c in map(str, columns):
         t = c
@@ -90,7 +90,8 @@ def table_titles(columns: Any) -> dict[str, dict[str, Any]]:
             t = t.replace(long, short)
         titles[c] = t
     widths = {c: w for c, w in (("mode", 50), ("frequency [Hz]", 76), ("rigid body", 54)) if c in titles}
-    return {"titles": titles, "header_tooltips": {c: c for c in titles}, "widths": widths}
+    return {"layout": "fit_columns", "sortable": False, "stylesheets": [_WRAPPED_HEADERS], "titles": titles,
+            "header_tooltips": {c: c for c in titles}, "widths": widths}
 
 
 def modal_table(md: xr.Dataset, mr: xr.Dataset | None = None, speed_unit: str = "rad/s") -> pd.DataFrame:

@@ -21,7 +21,7 @@ import pandas as pd
 import panel as pn
 import xarray as xr
 
-from .modelviews import FIT_TABLE, table_titles
+from .modelviews import mode_table_options
 
 __all__ = ["log_decrement", "whirl_table", "speed_labels", "whirl_pick", "whirl_title", "whirl_section"]
 
@@ -99,7 +99,7 @@ def whirl_section(app: Any) -> pn.Column:
     fmt.update({c: NumberFormatter(format="0.00000") for c in df.columns[4:]})
     table = pn.widgets.Tabulator(df, show_index=False, height=300, selectable=1, disabled=True, theme="simple",
                                  formatters=fmt, sizing_mode="stretch_width", css_classes=["gf-whirl-table"],
-                                 selection=[] if pick is None else [pick[1]], **FIT_TABLE, **table_titles(df.columns))
+                                 selection=[] if pick is None else [pick[1]], **mode_table_options(df.columns))
     table.param.watch(lambda e: e.new and app.param.update(whirl_mode=int(e.new[0])), "selection")
     return pn.Column(head, pn.Row(go, pn.panel(app.campbell_status_view)), speed,  # one row: 500 px, past the column
                      pn.pane.Markdown("Click a row: the mode view draws that complex mode, each node's orbit "

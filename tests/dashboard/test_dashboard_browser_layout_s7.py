@@ -38,11 +38,11 @@ _CELLS = """(t) => { const out = {titles: [], cells: [], table: null, holder: nu
 @pytest.mark.parametrize("width", [1280, 1600])
 def test_modal_table_shows_the_critical_speeds_inside_its_column(browser, server, shots, width):  # noqa: F811
     from gearframe.dashboard import Explorer
-    from gearframe.dashboard.modelviews import table_titles
+    from gearframe.dashboard.modelviews import mode_table_options
 
     columns = list(Explorer(system="type_a_spur", modes=40).modal_table().columns)
     assert sum(c.startswith("critical speed") for c in columns) == 2, columns
-    expected = [table_titles(columns)["titles"][c] for c in columns]  # "Ω crit stage1 [rad/s]", …
+    expected = [mode_table_options(columns)["titles"][c] for c in columns]  # "Ω crit stage1 [rad/s]", …
     pg = open_logged_page(browser, server, {"width": width, "height": 1000}, 120_000)
     try:
         pg.locator(".gf-system select").select_option("type_a_spur")
